@@ -1,0 +1,451 @@
+"""Jacobian inverse kinematics: the lecture's loop with swappable step rules.
+
+The "Basic Jacobian IK Technique"::
+
+    while (e is too far from g) {
+        Compute J(e, Φ) for the current pose Φ
+        Compute J⁻¹                    // invert the Jacobian matrix
+        Δe = β (g − e)                 // pick approximate step to take
+        ΔΦ = J⁻¹ · Δe                  // compute change in joint DOFs
+        Φ = Φ + ΔΦ                     // apply change to DOFs
+        Compute new e vector           // apply forward kinematics
+    }
+
+One loop (:func:`solve_ik`, :func:`solve_ik_batch`) owns the iteration; each method only
+says how ΔΦ comes from J and Δe ("inverse", "transpose", "pinv", "dls"), or, for "ccd",
+how one sweep of cyclic coordinate descent moves the joints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validation import as_array, as_float, check_beta, check_choice, check_max_iter, check_tol
+from .chain import Chain
+
+METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
+STATUSES = ("converged", "max_iter", "unreachable", "singular", "stalled")
+
+#: A square J whose condition number exceeds this is treated as singular by "inverse".
+SINGULAR_COND = 1e10
+_TINY = 1e-300
+
+
+# --- step rules: (J (B, N, M), Δe (B, N), λ (B,)) -> ΔΦ (B, M) -------------------------------
+def step_inverse(J, de, damping=None):
+    """ΔΦ = J⁻¹ Δe, the lecture's step (square J only)."""
+    return np.linalg.solve(J, de[..., None])[..., 0]
+
+
+def step_transpose(J, de, damping=None):
+    """ΔΦ = α Jᵀ Δe with α = ⟨Δe, J Jᵀ Δe⟩ / |J Jᵀ Δe|², the best α along Jᵀ Δe (Buss 2004)."""
+    dphi = np.einsum("bnm,bn->bm", J, de)
+    jjt_de = np.einsum("bnm,bm->bn", J, dphi)
+    num = np.einsum("bn,bn->b", de, jjt_de)
+    den = np.einsum("bn,bn->b", jjt_de, jjt_de)
+    alpha = np.divide(num, den, out=np.zeros_like(num), where=den > _TINY)
+    return alpha[:, None] * dphi
+
+
+def step_pinv(J, de, damping=None):
+    """ΔΦ = J⁺ Δe, the Moore-Penrose pseudo-inverse (least squares, least norm)."""
+    return np.einsum("bmn,bn->bm", np.linalg.pinv(J, rcond=1e-10), de)
+
+
+def step_dls(J, de, damping):
+    """ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe, damped least squares, one λ per goal (``damping``)."""
+    N = J.shape[1]
+    A = J @ np.swapaxes(J, 1, 2) + (damping**2)[:, None, None] * np.eye(N)
+    return np.einsum("bnm,bn->bm", J, np.linalg.solve(A, de[..., None])[..., 0])
+
+
+STEPS = {"inverse": step_inverse, "transpose": step_transpose, "pinv": step_pinv, "dls": step_dls}
+
+
+def ccd_sweep(chain: Chain, phis, goals, beta):
+    """One sweep of cyclic coordinate descent (Welman 1993), from the last joint to the base.
+
+    Each hinge turns about its world axis a'ᵢ by the angle that swings (e − r'ᵢ) onto
+    (g − r'ᵢ) in the plane normal to a'ᵢ; each slider moves by a'ᵢ · (g − e). Each move is
+    scaled by β and clamped to the joint's limits before the next joint looks.
+    """
+    phis = phis.copy()
+    g3 = np.zeros((goals.shape[0], 3))
+    g3[:, : goals.shape[1]] = goals
+    for i in reversed(range(chain.dof)):
+        _, pivots, axes, e = chain._forward(phis)
+        a = axes[:, i]
+        if chain._is_hinge[i]:
+            u, v = e - pivots[:, i], g3 - pivots[:, i]
+            u = u - np.einsum("bk,bk->b", u, a)[:, None] * a  # project into the plane ⟂ a'
+            v = v - np.einsum("bk,bk->b", v, a)[:, None] * a
+            sin = np.einsum("bk,bk->b", a, np.cross(u, v))
+            cos = np.einsum("bk,bk->b", u, v)
+            dphi = np.arctan2(sin, cos)
+        else:
+            dphi = np.einsum("bk,bk->b", a, g3 - e)
+        phis[:, i] = np.clip(phis[:, i] + beta * dphi, chain.lower[i], chain.upper[i])
+    return phis
+
+
+# --- results --------------------------------------------------------------------------------
+def _fmt(v) -> str:
+    return np.array2string(np.asarray(v), precision=4, suppress_small=True, separator=", ")
+
+
+@dataclass(frozen=True, repr=False)
+class IKResult:
+    """What :func:`solve_ik` found, with its whole history.
+
+    Attributes
+    ----------
+    phi : ndarray, shape (M,)
+        The best pose found (smallest error); never worse than ``phi0``; within the limits.
+    converged : bool
+        ``error <= tol``.
+    status : {"converged", "max_iter", "unreachable", "singular", "stalled"}
+        ``unreachable``: the goal lies beyond what the chain can reach (outside the shell
+        between its smallest and largest reach) and the descent stopped making progress;
+        ``phi`` is the closest pose found. ``singular``: "inverse" met a singular J.
+        ``stalled``: no progress (a local minimum, a singular pose or a joint limit) although
+        the goal may be reachable; try another ``phi0`` or ``restarts``.
+    iterations : int
+        Steps taken, ``len(phis) - 1``.
+    error : float
+        ``||goal - e(phi)||``.
+    phis : ndarray, shape (iterations + 1, M)
+        Every pose, ``phis[0]`` being ``phi0``.
+    errors : ndarray, shape (iterations + 1,)
+        ``errors[k] = ||goal - e(phis[k])||``.
+    e : ndarray, shape (N,)
+        The end effector at ``phi``.
+    goal : ndarray, shape (N,)
+    method : str
+    """
+
+    phi: np.ndarray
+    converged: bool
+    status: str
+    iterations: int
+    error: float
+    phis: np.ndarray
+    errors: np.ndarray
+    e: np.ndarray
+    goal: np.ndarray
+    method: str
+
+    def __repr__(self) -> str:
+        return (
+            f"IKResult(method={self.method!r}, status={self.status!r}, "
+            f"iterations={self.iterations}, error={self.error:.2e},\n"
+            f"         phi={_fmt(self.phi)})"
+        )
+
+
+class IKBatchResult(Sequence):
+    """Results of :func:`solve_ik_batch`: a sequence of :class:`IKResult`, one per goal.
+
+    The per-goal fields are also available as arrays over the batch: ``phi`` (B, M),
+    ``error``, ``iterations``, ``converged`` and ``status`` (B,).
+    """
+
+    def __init__(self, *, phi, converged, status, iterations, error, e, goals, method,
+                 hist_phis, hist_errors):
+        self.phi, self.converged, self.status = phi, converged, status
+        self.iterations, self.error, self.e = iterations, error, e
+        self.goals, self.method = goals, method
+        self._hist_phis, self._hist_errors = hist_phis, hist_errors
+
+    def __len__(self) -> int:
+        return self.phi.shape[0]
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        b = range(len(self))[index]
+        n = int(self.iterations[b])
+        return IKResult(
+            phi=self.phi[b].copy(),
+            converged=bool(self.converged[b]),
+            status=str(self.status[b]),
+            iterations=n,
+            error=float(self.error[b]),
+            phis=self._hist_phis[: n + 1, b].copy(),
+            errors=self._hist_errors[: n + 1, b].copy(),
+            e=self.e[b].copy(),
+            goal=self.goals[b].copy(),
+            method=self.method,
+        )
+
+    @property
+    def success_rate(self) -> float:
+        """Fraction of goals that converged."""
+        return float(np.mean(self.converged))
+
+    def __repr__(self) -> str:
+        counts = {s: int(np.sum(self.status == s)) for s in STATUSES if np.any(self.status == s)}
+        return f"IKBatchResult(method={self.method!r}, goals={len(self)}, status={counts})"
+
+
+# --- the loop --------------------------------------------------------------------------------
+def _check_options(chain, method, beta, tol, max_iter, damping, max_step, patience):
+    if not isinstance(chain, Chain):
+        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm), got {chain!r}")
+    check_choice("method", method, METHODS)
+    if method == "inverse" and chain.e_size != chain.dof:
+        raise ValueError(
+            f"method='inverse' needs a square Jacobian, but this chain's J is "
+            f"{chain.e_size}x{chain.dof} (N = {chain.e_size} end-effector DOFs, M = {chain.dof} "
+            f"joints): use method='pinv' or method='dls'"
+        )
+    scale = _scale(chain)
+    if damping is not None:
+        damping = as_float("damping", damping, positive=True)
+    max_step = 0.25 * scale if max_step is None else as_float("max_step", max_step, positive=True)
+    return (check_beta(beta), check_tol(tol), check_max_iter(max_iter), damping, max_step,
+            check_max_iter(patience, "patience"))
+
+
+def _scale(chain: Chain) -> float:
+    """A length for the chain's defaults: its reach, or 1 when that is unbounded."""
+    return chain.reach if np.isfinite(chain.reach) and chain.reach > 0 else 1.0
+
+
+def _damping(de, damping, scale):
+    """λ per goal: fixed when given, else Sugihara's λ² = ½|Δe|² + λ₀², λ₀ = 0.001 × reach.
+
+    The adaptive λ damps hard far from the goal and near singular poses, then fades as
+    Δe shrinks, so the last steps are (almost) Gauss-Newton steps.
+    """
+    if damping is not None:
+        return np.full(de.shape[0], damping)
+    return np.sqrt(0.5 * np.einsum("bn,bn->b", de, de) + (1e-3 * scale) ** 2)
+
+
+def _reach_shell(chain: Chain):
+    """(inner, outer) bounds on |e - base| over all poses; inner is 0 unless all hinges."""
+    outer = chain.reach
+    if np.all(chain._is_hinge):
+        seg = np.linalg.norm(np.vstack([chain._offsets[1:], chain.tip[None]]), axis=1)
+        inner = max(0.0, 2.0 * seg.max() - seg.sum())
+    else:
+        inner = 0.0
+    return inner, outer
+
+
+def _solve(chain, goals, phi0s, method, beta, tol, max_iter, damping, max_step, patience):
+    """The shared loop, vectorized over B goals; goals (B, N), phi0s (B, M)."""
+    B = goals.shape[0]
+    phi = phi0s.copy()
+    e, J = chain._fk_and_jacobian(phi)
+    err = np.linalg.norm(goals - e, axis=1)
+    best_phi, best_err, best_e = phi.copy(), err.copy(), e.copy()
+    since_best = np.zeros(B, dtype=int)
+    iterations = np.zeros(B, dtype=int)
+    status = np.full(B, "max_iter", dtype=object)
+    hist_phis, hist_errors = [phi.copy()], [err.copy()]
+    inner, outer = _reach_shell(chain)
+    scale_length = _scale(chain)
+    dist = np.linalg.norm(goals - chain.base[: chain.e_size], axis=1)
+    beyond_reach = (dist > outer + tol) | (dist < inner - tol)
+    active = np.arange(B)
+
+    for _ in range(max_iter + 1):
+        # --- stopping rules, for the goals still active ---------------------------------------
+        r = goals[active] - e[active]
+        done = np.full(active.size, "", dtype=object)
+        done[err[active] <= tol] = "converged"
+        grad = np.einsum("bnm,bn->bm", J[active], r)  # -d/dΦ of ½|g - e|²
+        p = phi[active]
+        blocked = ((p <= chain.lower) & (grad < 0)) | ((p >= chain.upper) & (grad > 0))
+        grad = np.where(blocked, 0.0, grad)
+        scale = np.linalg.norm(J[active], axis=(1, 2)) * err[active]
+        stationary = np.linalg.norm(grad, axis=1) <= 1e-12 * scale
+        stuck = (done == "") & (stationary | (since_best[active] >= patience))
+        done[stuck] = np.where(beyond_reach[active][stuck], "unreachable", "stalled")
+        if method == "inverse":
+            cond = np.linalg.cond(J[active])
+            singular = (done == "") & ~(cond < SINGULAR_COND)
+            done[singular] = "singular"
+        finished = done != ""
+        status[active[finished]] = done[finished]
+        active = active[~finished]
+        if active.size == 0 or len(hist_phis) > max_iter:
+            break
+
+        # --- one step for every active goal -------------------------------------------------
+        if method == "ccd":
+            new = ccd_sweep(chain, phi[active], goals[active], beta)
+        else:
+            de = beta * (goals[active] - e[active])  # Δe = β (g − e)
+            norm = np.linalg.norm(de, axis=1, keepdims=True)  # clamp |Δe| (Buss 2004)
+            de = de * np.minimum(1.0, max_step / np.maximum(norm, _TINY))
+            Ja = J[active]
+            lam = _damping(de, damping, scale_length)
+            dphi = STEPS[method](Ja, de, lam)  # ΔΦ = J⁻¹ Δe (or its stand-in)
+            if chain.has_limits:  # joints pinned at a limit drop out of J, then step again
+                p = phi[active]
+                pinned = ((p <= chain.lower) & (dphi < 0)) | ((p >= chain.upper) & (dphi > 0))
+                rows = np.flatnonzero(pinned.any(axis=1))
+                if rows.size and method != "inverse":
+                    Jm = np.where(pinned[rows][:, None, :], 0.0, Ja[rows])
+                    dphi[rows] = STEPS[method](Jm, de[rows], lam[rows])
+            new = chain.clamp(phi[active] + dphi)  # Φ = Φ + ΔΦ, within the limits
+        phi[active] = new
+        e_new, J_new = chain._fk_and_jacobian(new)  # compute the new e vector (and J)
+        e[active], J[active] = e_new, J_new
+        err[active] = np.linalg.norm(goals[active] - e_new, axis=1)
+        iterations[active] += 1
+        hist_phis.append(phi.copy())
+        hist_errors.append(err.copy())
+
+        improved = err[active] < best_err[active] * (1.0 - 1e-12) - 1e-300
+        better = active[improved]
+        best_phi[better], best_err[better], best_e[better] = phi[better], err[better], e[better]
+        since_best[better] = 0
+        since_best[active[~improved]] += 1
+
+    # a pose reached on the last allowed step still counts
+    status[(status == "max_iter") & (best_err <= tol)] = "converged"
+    return IKBatchResult(
+        phi=best_phi,
+        converged=status == "converged",
+        status=status.astype(str),
+        iterations=iterations,
+        error=best_err,
+        e=best_e,
+        goals=goals,
+        method=method,
+        hist_phis=np.stack(hist_phis),
+        hist_errors=np.stack(hist_errors),
+    )
+
+
+def _start_poses(chain, phi0, B):
+    if phi0 is None:
+        lo, hi = chain.lower, chain.upper
+        both = np.isfinite(lo) & np.isfinite(hi)
+        mid = np.where(both, 0.5 * (np.where(both, lo, 0) + np.where(both, hi, 0)),
+                       np.clip(0.0, lo, hi))
+        start = np.where((lo <= 0.0) & (hi >= 0.0), 0.0, mid)
+        return np.tile(start, (B, 1))
+    arr = np.asarray(phi0, dtype=float) if np.ndim(phi0) else phi0
+    if np.ndim(arr) == 2:
+        phis = as_array("phi0", arr, (B, chain.dof))
+    else:
+        phis = np.tile(chain.check_phi(arr, "phi0"), (B, 1))
+    outside = (phis < chain.lower) | (phis > chain.upper)
+    if np.any(outside):
+        b, i = np.argwhere(outside)[0]
+        raise ValueError(
+            f"phi0 must lie within the joint limits: phi0[{i}] = {phis[b, i]:.6g} is outside "
+            f"[{chain.lower[i]:.6g}, {chain.upper[i]:.6g}]"
+        )
+    return phis
+
+
+def solve_ik(chain, goal, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=200, *,
+             damping=None, max_step=None, patience=10) -> IKResult:
+    """Move the end effector to ``goal``: the lecture's basic Jacobian IK loop.
+
+    Parameters
+    ----------
+    chain : Chain
+        What to move (a :class:`~lecture_lib.chain.Chain` or a ``planar_arm``).
+    goal : array_like, shape (N,)
+        g, where the end effector should go (N = 3, or 2 for a planar arm).
+    phi0 : array_like, shape (M,), optional
+        The start pose, within the joint limits. Default: zeros (or the limits' middle).
+    method : {"dls", "pinv", "transpose", "inverse", "ccd"}
+        How ΔΦ is found from J and Δe:
+
+        - ``inverse``: ΔΦ = J⁻¹ Δe, the lecture's step; square J only;
+        - ``transpose``: ΔΦ = α Jᵀ Δe, with the best α along that direction;
+        - ``pinv``: ΔΦ = J⁺ Δe, the pseudo-inverse;
+        - ``dls``: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe, damped least squares;
+        - ``ccd``: no Jacobian; one cyclic-coordinate-descent sweep per iteration.
+    beta : float
+        β, the step scale, 0 < β <= 1: Δe = β (g − e).
+    tol : float
+        Stop when ``||g - e|| <= tol``.
+    max_iter : int
+        At most this many iterations.
+    damping : float, optional
+        A fixed λ for "dls" (Buss 2004). Default: adaptive, λ² = ½|Δe|² + λ₀² with
+        λ₀ = 0.001 × the chain's reach (Sugihara 2011): strong damping far from the goal
+        and near singular poses, almost none in the last steps.
+    max_step : float, optional
+        Δe is clamped to this length (Buss 2004), so a far goal does not cause a wild step.
+        Default: 0.25 × the chain's reach.
+    patience : int
+        Stop (``"stalled"`` or ``"unreachable"``) after this many steps without a new best.
+
+    Returns
+    -------
+    IKResult
+
+    Notes
+    -----
+    Each iteration: :math:`\\Delta\\mathbf{e} = \\beta(\\mathbf{g} - \\mathbf{e})`,
+    clamped to ``max_step``; :math:`\\Delta\\Phi = J^{-1}\\Delta\\mathbf{e}` (or the
+    method's stand-in for :math:`J^{-1}`); :math:`\\Phi \\leftarrow \\Phi + \\Delta\\Phi`,
+    clamped into the joint limits (a joint pinned at a limit drops out of J for that step);
+    then forward kinematics gives the new e.
+
+    Examples
+    --------
+    >>> from lecture_lib.chain import planar_arm
+    >>> arm = planar_arm([1.0, 1.0])
+    >>> r = solve_ik(arm, goal=[1.0, 1.0], phi0=[0.3, 0.3])
+    >>> r.status, bool(np.allclose(arm.end_effector(r.phi), [1.0, 1.0], atol=1e-6))
+    ('converged', True)
+    >>> solve_ik(arm, goal=[3.0, 0.5]).status
+    'unreachable'
+    """
+    beta, tol, max_iter, damping, max_step, patience = _check_options(
+        chain, method, beta, tol, max_iter, damping, max_step, patience)
+    g = chain.check_goal(goal)[None]
+    return _solve(chain, g, _start_poses(chain, phi0, 1), method, beta, tol, max_iter,
+                  damping, max_step, patience)[0]
+
+
+def solve_ik_batch(chain, goals, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=200, *,
+                   damping=None, max_step=None, patience=10) -> IKBatchResult:
+    """:func:`solve_ik` for many goals at once, vectorized over the goals.
+
+    Every goal runs the same loop as :func:`solve_ik` would run for it alone (same statuses,
+    same limits, same answers); a goal leaves the working set as soon as it stops.
+
+    Parameters
+    ----------
+    goals : array_like, shape (B, N)
+    phi0 : array_like, shape (M,) or (B, M), optional
+        One start for all goals, or one per goal.
+
+    Other parameters are as for :func:`solve_ik`.
+
+    Returns
+    -------
+    IKBatchResult
+        A sequence of B :class:`IKResult`, with array views over the batch.
+
+    Examples
+    --------
+    >>> from lecture_lib.chain import planar_arm
+    >>> arm = planar_arm([1.0, 1.0])
+    >>> rs = solve_ik_batch(arm, [[1.0, 1.0], [0.5, 1.2], [5.0, 0.0]], phi0=[0.3, 0.3])
+    >>> rs.status.tolist()
+    ['converged', 'converged', 'unreachable']
+    >>> rs[0].status
+    'converged'
+    """
+    beta, tol, max_iter, damping, max_step, patience = _check_options(
+        chain, method, beta, tol, max_iter, damping, max_step, patience)
+    goals = as_array("goals", goals, (None, chain.e_size))
+    if goals.shape[0] == 0:
+        raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size})")
+    return _solve(chain, goals, _start_poses(chain, phi0, goals.shape[0]), method, beta, tol,
+                  max_iter, damping, max_step, patience)
