@@ -126,6 +126,31 @@ class Demo:
         return bundle
 
 
+class Picture:
+    """A still image of a figure for a notebook cell: PNG plus a fixed text.
+
+    Under ``%matplotlib widget`` a plain figure would show as a live canvas whose saved
+    output embeds its PNG in HTML (which nbval compares byte for byte). A Picture saves the
+    PNG as ``image/png`` (which nbval skips and every page renders) and a short,
+    deterministic ``text/plain``. The figure is closed.
+    """
+
+    def __init__(self, fig, dpi: int = 80):
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=dpi)
+        self.data = buf.getvalue()
+        self.text = repr(fig)
+        plt.close(fig)
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        return {"image/png": base64.b64encode(self.data).decode("ascii"), "text/plain": self.text}
+
+
+def picture(fig, dpi: int = 80) -> Picture:
+    """Show ``fig`` as a still image: end a static plotting cell with ``ll.widgets.picture(fig)``."""
+    return Picture(fig, dpi=dpi)
+
+
 # --- scalar functions -------------------------------------------------------------------
 
 # --- chains -------------------------------------------------------------------------------
