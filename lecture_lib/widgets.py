@@ -147,7 +147,7 @@ class Picture:
 
 
 def picture(fig, dpi: int = 80) -> Picture:
-    """Show ``fig`` as a still image: end a static plotting cell with ``ll.widgets.picture(fig)``."""
+    """``fig`` as a still image: end a static plotting cell with ``ll.widgets.picture(fig)``."""
     return Picture(fig, dpi=dpi)
 
 
