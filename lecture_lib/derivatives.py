@@ -39,12 +39,28 @@ def default_step(x, method: str = "central"):
 
 
 def _difference(f, x, h, method):
-    """One difference quotient; x and h broadcast together."""
+    """One difference quotient; x and h broadcast together.
+
+    numpy's warnings are silenced here: a non-finite result is reported by the caller,
+    with the argument named, instead of a RuntimeWarning from deep inside numpy.
+    """
+    with np.errstate(all="ignore"):
+        return _quotient(f, x, h, method)
+
+
+def _quotient(f, x, h, method):
+    def val(t):
+        out = f(t)
+        try:
+            return np.asarray(out, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(f"f must return numbers, got {out!r}") from None
+
     if method == "forward":
-        return (f(x + h) - f(x)) / h
+        return (val(x + h) - val(x)) / h
     if method == "backward":
-        return (f(x) - f(x - h)) / h
-    return (f(x + h) - f(x - h)) / (2.0 * h)
+        return (val(x) - val(x - h)) / h
+    return (val(x + h) - val(x - h)) / (2.0 * h)
 
 
 def derivative(f, x, h=None, method: str = "central"):
@@ -120,6 +136,11 @@ def numerical_jacobian(f, x, h=None, method: str = "central"):
     check_choice("method", method, METHODS)
     x = as_vector("x", x if np.ndim(x) else [x])
     hs = default_step(x, method) if h is None else np.full(x.shape, as_float("h", h, positive=True))
+    with np.errstate(all="ignore"):
+        return _jacobian_columns(f, x, hs, method)
+
+
+def _jacobian_columns(f, x, hs, method):
     f0 = np.atleast_1d(np.asarray(f(x), dtype=float))
     if f0.ndim != 1:
         raise ValueError(f"f must return a vector, got an array of shape {f0.shape}")

@@ -132,7 +132,8 @@ def gradient_descent(
     patience = check_max_iter(patience, "patience")
 
     def value(x):
-        fx = np.asarray(f(x), dtype=float)
+        with np.errstate(all="ignore"):  # non-finite values end the descent as "stuck"
+            fx = np.asarray(f(x), dtype=float)
         if fx.ndim != 0:
             raise ValueError(f"f must return a scalar, got an array of shape {fx.shape}")
         return float(fx)
@@ -143,7 +144,8 @@ def gradient_descent(
                 return derivative(value, x)
             except ValueError:
                 return float("nan")
-        s = np.asarray(dfdx(x), dtype=float)
+        with np.errstate(all="ignore"):
+            s = np.asarray(dfdx(x), dtype=float)
         if s.ndim != 0:
             raise ValueError(f"dfdx must return a scalar, got an array of shape {s.shape}")
         return float(s)
@@ -167,7 +169,8 @@ def gradient_descent(
         if not np.isfinite(s_i) or s_i == 0.0:
             status = "stuck"
             break
-        x_next = x + beta * (g - f_i) / s_i  # take step along Δx
+        with np.errstate(all="ignore"):
+            x_next = x + beta * (g - f_i) / s_i  # take step along Δx
         f_next = value(x_next) if np.isfinite(x_next) else float("nan")
         if not np.isfinite(f_next) or x_next == x:
             status = "stuck"

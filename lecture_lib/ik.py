@@ -251,6 +251,8 @@ def _solve(chain, goals, phi0s, method, beta, tol, max_iter, damping, max_step, 
     scale_length = _scale(chain)
     dist = np.linalg.norm(goals - chain.base[: chain.e_size], axis=1)
     beyond_reach = (dist > outer + tol) | (dist < inner - tol)
+    # no pose comes closer than this to a goal outside the reach shell
+    closest_possible = np.maximum(dist - outer, inner - dist)
     active = np.arange(B)
 
     for _ in range(max_iter + 1):
@@ -264,7 +266,8 @@ def _solve(chain, goals, phi0s, method, beta, tol, max_iter, damping, max_step, 
         grad = np.where(blocked, 0.0, grad)
         scale = np.linalg.norm(J[active], axis=(1, 2)) * err[active]
         stationary = np.linalg.norm(grad, axis=1) <= 1e-12 * scale
-        stuck = (done == "") & (stationary | (since_best[active] >= patience))
+        as_close_as_can_be = beyond_reach[active] & (err[active] <= closest_possible[active] + tol)
+        stuck = (done == "") & (stationary | as_close_as_can_be | (since_best[active] >= patience))
         done[stuck] = np.where(beyond_reach[active][stuck], "unreachable", "stalled")
         if method == "inverse":
             cond = np.linalg.cond(J[active])

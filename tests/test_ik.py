@@ -1,0 +1,173 @@
+"""Jacobian IK by round trip: goal = FK(phi*), solve, check FK(phi) against the goal."""
+
+import numpy as np
+import pytest
+from chains import CHAINS, reachable_goals, seven_joint_arm
+
+import lecture_lib as ll
+
+
+def measured_success(chain, result, goals, tol=1e-6):
+    """Success measured by FK, not by the solver's flag."""
+    errors = np.linalg.norm([chain.end_effector(p) - g
+                             for p, g in zip(result.phi, goals, strict=True)], axis=1)
+    return np.mean(errors <= tol)
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_dls_from_zero_reaches_99_percent_of_reachable_goals(name):
+    chain = CHAINS[name]()
+    goals = reachable_goals(chain, 200, seed=1)
+    rs = ll.solve_ik_batch(chain, goals, method="dls", tol=1e-6)
+    assert measured_success(chain, rs, goals) >= 0.99
+    assert np.all(rs.converged == (rs.error <= 1e-6))
+
+
+@pytest.mark.parametrize(("name", "method", "rate", "max_iter"), [
+    ("planar-6", "pinv", 0.99, 200),      # redundant, far from singular: least-norm steps
+    ("spatial-7", "pinv", 0.99, 200),
+    ("planar-6", "transpose", 0.97, 500),  # cheap steps; slow but steady on a redundant arm
+    ("planar-6", "ccd", 0.99, 200),       # one joint at a time: planar chains are its home
+    ("planar-2", "ccd", 0.85, 500),
+])
+def test_other_methods_on_what_they_are_good_at(name, method, rate, max_iter):
+    chain = CHAINS[name]()
+    goals = reachable_goals(chain, 200, seed=2)
+    rs = ll.solve_ik_batch(chain, goals, method=method, max_iter=max_iter)
+    assert measured_success(chain, rs, goals) >= rate
+
+
+def test_inverse_converges_on_the_square_arm_away_from_singularities():
+    arm = ll.planar_arm([1.0, 1.0])
+    goals = reachable_goals(arm, 200, seed=3)
+    rs = ll.solve_ik_batch(arm, goals, phi0=[0.3, 1.2], method="inverse", beta=0.5)
+    assert measured_success(arm, rs, goals) >= 0.9
+
+
+def test_inverse_follows_the_lecture_loop_step_by_step():
+    arm = ll.planar_arm([1.0, 1.0])
+    goal, beta = np.array([0.8, 1.1]), 0.5
+    r = ll.solve_ik(arm, goal, phi0=[0.3, 1.2], method="inverse", beta=beta, max_step=10.0)
+    phi = np.array([0.3, 1.2])
+    for k in range(1, 4):
+        e = arm.end_effector(phi)
+        phi = phi + np.linalg.inv(arm.jacobian(phi)) @ (beta * (goal - e))
+        np.testing.assert_allclose(r.phis[k], phi, atol=1e-12)
+
+
+@pytest.mark.parametrize("method", ll.ik.METHODS)
+def test_history_is_consistent(method):
+    arm = ll.planar_arm([1.0, 0.7])
+    r = ll.solve_ik(arm, [0.9, 0.8], phi0=[0.2, 0.9], method=method)
+    assert r.phis.shape == (r.iterations + 1, 2)
+    assert r.errors.shape == (r.iterations + 1,)
+    np.testing.assert_allclose(r.phis[0], [0.2, 0.9])
+    for phi, err in zip(r.phis, r.errors, strict=True):
+        assert err == pytest.approx(np.linalg.norm([0.9, 0.8] - arm.end_effector(phi)))
+    assert r.error == pytest.approx(r.errors.min())
+    assert r.error <= r.errors[0]
+    np.testing.assert_allclose(r.e, arm.end_effector(r.phi))
+
+
+def test_batch_and_single_solves_agree():
+    chain = seven_joint_arm()
+    goals = reachable_goals(chain, 20, seed=4)
+    rng = np.random.default_rng(5)
+    phi0s = chain.sample_phi(rng, 20)
+    for method in ["dls", "pinv", "transpose", "ccd"]:
+        batch = ll.solve_ik_batch(chain, goals, phi0=phi0s, method=method, max_iter=60)
+        assert len(batch) == 20
+        for b in range(20):
+            single = ll.solve_ik(chain, goals[b], phi0=phi0s[b], method=method, max_iter=60)
+            assert single.status == batch[b].status
+            assert single.iterations == batch[b].iterations
+            np.testing.assert_allclose(single.phi, batch[b].phi, atol=1e-9)
+            np.testing.assert_allclose(single.phis, batch[b].phis, atol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["dls", "pinv", "transpose", "ccd"])
+def test_joint_limits_hold_at_every_step(method):
+    chain = seven_joint_arm(limits=True)
+    goals = reachable_goals(chain, 40, seed=6)
+    start = chain.sample_phi(np.random.default_rng(7))
+    rs = ll.solve_ik_batch(chain, goals, phi0=start, method=method, max_iter=100)
+    for r in rs:
+        assert all(chain.within_limits(p) for p in r.phis)
+    assert all(chain.within_limits(p) for p in rs.phi)
+
+
+def test_limits_that_forbid_the_goal_end_without_leaving_them():
+    arm = ll.planar_arm([1.0, 1.0], limits=(-0.5, 0.5))
+    r = ll.solve_ik(arm, [-1.0, 0.5])  # behind the arm: out of the limited workspace
+    assert r.status in ("stalled", "unreachable")
+    assert np.all(np.abs(r.phis) <= 0.5)
+
+
+@pytest.mark.parametrize("method", ll.ik.METHODS)
+@pytest.mark.parametrize("goal", [[3.0, 0.0], [0.0, -2.5], [10.0, 10.0], [1e6, 0.0]])
+def test_unreachable_goals_end_with_a_status_and_the_closest_pose(method, goal):
+    arm = ll.planar_arm([1.0, 1.0])
+    r = ll.solve_ik(arm, goal, phi0=[0.3, 0.3], method=method, max_iter=200)
+    assert r.iterations <= 200
+    assert np.all(np.isfinite(r.phis)) and np.all(np.isfinite(r.errors))
+    assert not r.converged
+    if method in ("dls", "ccd", "transpose"):
+        assert r.status == "unreachable"
+        # the closest pose is (nearly) stretched toward the goal: no pose is closer than
+        # |g| - 2; without a line search the end can oscillate a little around it
+        assert np.linalg.norm(goal) - 2.0 <= r.error <= (np.linalg.norm(goal) - 2.0) * 1.01
+
+
+def test_unreachable_inside_the_inner_radius():
+    arm = ll.planar_arm([1.0, 0.4])  # can't come closer than 0.6 to its base
+    r = ll.solve_ik(arm, [0.1, 0.0], phi0=[0.2, 0.5])
+    assert r.status == "unreachable"
+    assert 0.5 <= r.error <= 0.51
+
+
+@pytest.mark.parametrize("method", ll.ik.METHODS)
+def test_stretched_singular_arm_gives_no_nan(method):
+    arm = ll.planar_arm([1.0, 1.0])
+    for goal in ([2.0, 0.0], [1.0, 0.0], [1.5, 1e-9], [0.0, 0.0]):
+        r = ll.solve_ik(arm, goal, phi0=[0.0, 0.0], method=method)
+        assert np.all(np.isfinite(r.phis)) and np.all(np.isfinite(r.errors))
+        assert r.status in ll.ik.STATUSES
+
+
+def test_inverse_reports_a_singular_jacobian():
+    r = ll.solve_ik(ll.planar_arm([1.0, 1.0]), [1.0, 1.0], phi0=[0.0, 0.0], method="inverse")
+    assert r.status == "singular" and r.iterations == 0
+
+
+def test_inverse_refuses_a_non_square_jacobian():
+    with pytest.raises(ValueError, match=r"inverse.*pinv.*dls"):
+        ll.solve_ik(seven_joint_arm(), [0.3, 0.2, 0.5], method="inverse")
+
+
+def test_goal_already_reached_takes_no_step():
+    arm = ll.planar_arm([1.0, 1.0])
+    r = ll.solve_ik(arm, arm.end_effector([0.4, 0.4]), phi0=[0.4, 0.4])
+    assert r.status == "converged" and r.iterations == 0
+
+
+def test_max_iter_bounds_the_loop():
+    arm = ll.planar_arm([1.0] * 6)
+    r = ll.solve_ik(arm, [2.0, 3.0], method="transpose", max_iter=3)
+    assert r.iterations <= 3 and r.status in ("max_iter", "converged")
+
+
+def test_slider_chain_reaches_along_its_axis():
+    chain = ll.Chain([ll.Hinge(axis=(0, 0, 1)), ll.Slider(offset=(0.5, 0, 0), axis=(1, 0, 0)),
+                      ll.Hinge(offset=(0, 0, 0), axis=(0, 1, 0))], tip=(0.3, 0, 0))
+    r = ll.solve_ik(chain, [0.0, 2.0, 0.1])
+    assert r.converged
+    np.testing.assert_allclose(chain.end_effector(r.phi), [0.0, 2.0, 0.1], atol=1e-6)
+
+
+def test_results_read_well():
+    r = ll.solve_ik(ll.planar_arm([1.0, 1.0]), [1.0, 1.0], phi0=[0.3, 0.3])
+    assert repr(r).startswith("IKResult(method='dls', status='converged'")
+    rs = ll.solve_ik_batch(ll.planar_arm([1.0, 1.0]), [[1.0, 1.0], [5.0, 0.0]], phi0=[0.3, 0.3])
+    assert repr(rs) == ("IKBatchResult(method='dls', goals=2, "
+                        "status={'converged': 1, 'unreachable': 1})")
+    assert rs[-1].status == "unreachable" and len(rs[0:2]) == 2
