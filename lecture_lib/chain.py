@@ -17,6 +17,8 @@ from ._validation import as_array, as_float, as_vector, check_choice, unit_vecto
 from .derivatives import numerical_jacobian as _numerical_jacobian
 from .transforms import skew
 
+_YZX, _ZXY = [1, 2, 0], [2, 0, 1]  # index orders for a vectorized cross product
+
 
 def _check_limits(limits, kind):
     if limits is None:
@@ -114,11 +116,20 @@ class Chain:
         self._is_hinge = np.array([isinstance(j, Hinge) for j in joints])
         K = np.array([skew(a) for a in self._axes])
         self._K, self._K2 = K, K @ K
+        self._has_slider = not bool(np.all(self._is_hinge))
+        # per joint, the constant columns the FK pass multiplies by R_parent: [r a K K^2]
+        self._columns = np.concatenate(
+            [self._offsets[:, :, None], self._axes[:, :, None], K, self._K2], axis=2)
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
         self.lower = np.array([lo for lo, _ in lims])
         self.upper = np.array([hi for _, hi in lims])
         for arr in (self.lower, self.upper):
             arr.setflags(write=False)
+        self._limited = bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
+        # the pivot-to-pivot segments, then the last pivot to the tip (constant for hinges)
+        self._segments = np.linalg.norm(np.vstack([self._offsets[1:], self.tip[None]]), axis=1)
+        travel = np.where(self._is_hinge, 0.0, np.maximum(np.abs(self.lower), np.abs(self.upper)))
+        self._reach = float(self._segments.sum() + travel.sum())
 
     def __repr__(self) -> str:
         joints = ",\n       ".join(repr(j) for j in self.joints)
@@ -132,7 +143,8 @@ class Chain:
 
     @property
     def has_limits(self) -> bool:
-        return bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
+        """Whether any joint has a finite limit."""
+        return self._limited
 
     @property
     def base(self) -> np.ndarray:
@@ -142,9 +154,7 @@ class Chain:
     @property
     def reach(self) -> float:
         """An upper bound on ``|e - base|`` over all poses (``inf`` with a free slider)."""
-        seg = np.linalg.norm(np.vstack([self._offsets[1:], self.tip[None]]), axis=1)
-        travel = np.where(self._is_hinge, 0.0, np.maximum(np.abs(self.lower), np.abs(self.upper)))
-        return float(seg.sum() + travel.sum())
+        return self._reach
 
     # --- validation helpers ------------------------------------------------------------------
     def check_phi(self, phi, name: str = "phi") -> np.ndarray:
@@ -195,41 +205,66 @@ class Chain:
         L[..., :3, 3] = self._offsets + travel
         return L
 
-    def _forward(self, phis: np.ndarray):
-        """One FK pass for a batch of poses (B, M).
-
-        Returns world matrices W (B, M, 4, 4), world pivots r' (B, M, 3), world axes
-        a' (B, M, 3) and end effectors e (B, 3).
-        """
+    def _world(self, phis: np.ndarray) -> np.ndarray:
+        """W_i = W_{i-1} L_i for a batch of poses, as the lecture builds them: (B, M, 4, 4)."""
         L = self._local(phis)
-        B, M = phis.shape
         W = np.empty_like(L)
+        parent = np.eye(4)  # the base's parent frame: the world
+        for i in range(phis.shape[1]):
+            W[:, i] = parent @ L[:, i]
+            parent = W[:, i]
+        return W
+
+    def _kinematics(self, phis: np.ndarray):
+        """The solver's FK pass for a batch of poses (B, M): pivots, axes and e.
+
+        The same recurrence as ``W_i = W_{i-1} L_i``, with each W's rotation R and
+        translation t kept apart, so one matrix product per joint serves the whole batch::
+
+            r'_i = R_{i-1} r_i + t_{i-1}              (pivot, w = 1)
+            a'_i = R_{i-1} a_i                        (axis,  w = 0)
+            hinge:  R_i = R_{i-1} (I + sin(phi_i) K_i + (1 - cos(phi_i)) K_i^2),  t_i = r'_i
+            slider: R_i = R_{i-1},                    t_i = r'_i + phi_i a'_i
+            e = R_M tip + t_M
+
+        Returns pivots r' (B, M, 3), axes a' (B, M, 3) and end effectors e (B, 3).
+        """
+        B, M = phis.shape
         pivots = np.empty((B, M, 3))
         axes = np.empty((B, M, 3))
-        parent = np.broadcast_to(np.eye(4), (B, 4, 4))
+        sin, one_minus_cos = np.sin(phis), 1.0 - np.cos(phis)
+        R = np.empty((B, 3, 3))
+        R[:] = np.eye(3)
+        t = np.zeros((B, 3))
         for i in range(M):
-            R_parent, t_parent = parent[:, :3, :3], parent[:, :3, 3]
-            pivots[:, i] = R_parent @ self._offsets[i] + t_parent  # r'_i = W_parent r_i (w = 1)
-            axes[:, i] = R_parent @ self._axes[i]  # a'_i = W_parent a_i (w = 0)
-            W[:, i] = parent @ L[:, i]  # W_i = W_{i-1} L_i
-            parent = W[:, i]
-        e = parent[:, :3, :3] @ self.tip + parent[:, :3, 3]  # e = W_M tip
-        return W, pivots, axes, e
+            # R_{i-1} [r_i | a_i | K_i | K_i^2] for every pose at once: (B*3, 3) @ (3, 8)
+            P = (R.reshape(B * 3, 3) @ self._columns[i]).reshape(B, 3, 8)
+            pivots[:, i] = P[:, :, 0] + t
+            axes[:, i] = P[:, :, 1]
+            if self._is_hinge[i]:
+                s, c = sin[:, i, None, None], one_minus_cos[:, i, None, None]
+                R = R + s * P[:, :, 2:5] + c * P[:, :, 5:8]
+                t = pivots[:, i]
+            else:
+                t = pivots[:, i] + phis[:, i, None] * axes[:, i]
+        e = (R.reshape(B * 3, 3) @ self.tip).reshape(B, 3) + t
+        return pivots, axes, e
 
     def _jacobian(self, pivots, axes, e) -> np.ndarray:
         """(B, 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
-        cols = np.cross(axes, e[:, None, :] - pivots)
-        cols = np.where(self._is_hinge[:, None], cols, axes)
+        d = e[:, None, :] - pivots
+        cross = axes[..., _YZX] * d[..., _ZXY] - axes[..., _ZXY] * d[..., _YZX]
+        cols = np.where(self._is_hinge[:, None], cross, axes) if self._has_slider else cross
         return np.swapaxes(cols, 1, 2)
 
     def _fk_and_jacobian(self, phis: np.ndarray):
         """End effectors (B, N) and Jacobians (B, N, M) of a batch, from one FK pass."""
-        _, pivots, axes, e = self._forward(phis)
+        pivots, axes, e = self._kinematics(phis)
         n = self.e_size
         return e[:, :n], self._jacobian(pivots, axes, e)[:, :n, :]
 
     def _end_effectors(self, phis: np.ndarray) -> np.ndarray:
-        return self._forward(phis)[3][:, : self.e_size]
+        return self._kinematics(phis)[2][:, : self.e_size]
 
     # --- public, one pose ----------------------------------------------------------------------
     def local_matrices(self, phi) -> np.ndarray:
@@ -238,16 +273,16 @@ class Chain:
 
     def world_matrices(self, phi) -> np.ndarray:
         """W_i = W_{i-1} L_i for every joint, shape (M, 4, 4)."""
-        return self._forward(self.check_phi(phi)[None])[0][0]
+        return self._world(self.check_phi(phi)[None])[0]
 
     def joint_positions(self, phi) -> np.ndarray:
         """Every pivot r'ᵢ, then the end effector: shape (M + 1, N), for drawing the chain."""
-        _, pivots, _, e = self._forward(self.check_phi(phi)[None])
+        pivots, _, e = self._kinematics(self.check_phi(phi)[None])
         return np.vstack([pivots[0], e])[:, : self.e_size]
 
     def joint_axes(self, phi) -> np.ndarray:
         """Every world axis a'ᵢ = W_parent · aᵢ (as a direction), shape (M, 3)."""
-        return self._forward(self.check_phi(phi)[None])[2][0]
+        return self._kinematics(self.check_phi(phi)[None])[1][0]
 
     def end_effector(self, phi) -> np.ndarray:
         """e = f(Φ), shape (N,).

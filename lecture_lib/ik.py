@@ -76,7 +76,7 @@ def ccd_sweep(chain: Chain, phis, goals, beta):
     g3 = np.zeros((goals.shape[0], 3))
     g3[:, : goals.shape[1]] = goals
     for i in reversed(range(chain.dof)):
-        _, pivots, axes, e = chain._forward(phis)
+        pivots, axes, e = chain._kinematics(phis)
         a = axes[:, i]
         if chain._is_hinge[i]:
             u, v = e - pivots[:, i], g3 - pivots[:, i]
@@ -214,7 +214,7 @@ def _scale(chain: Chain) -> float:
     return chain.reach if np.isfinite(chain.reach) and chain.reach > 0 else 1.0
 
 
-def _damping(de, damping, scale):
+def _damping(de, damping, lam0):
     """λ per goal: fixed when given, else Sugihara's λ² = ½|Δe|² + λ₀², λ₀ = 0.001 × reach.
 
     The adaptive λ damps hard far from the goal and near singular poses, then fades as
@@ -222,108 +222,125 @@ def _damping(de, damping, scale):
     """
     if damping is not None:
         return np.full(de.shape[0], damping)
-    return np.sqrt(0.5 * np.einsum("bn,bn->b", de, de) + (1e-3 * scale) ** 2)
+    return np.sqrt(0.5 * np.einsum("bn,bn->b", de, de) + lam0**2)
 
 
 def _reach_shell(chain: Chain):
     """(inner, outer) bounds on |e - base| over all poses; inner is 0 unless all hinges."""
     outer = chain.reach
     if np.all(chain._is_hinge):
-        seg = np.linalg.norm(np.vstack([chain._offsets[1:], chain.tip[None]]), axis=1)
+        seg = chain._segments
         inner = max(0.0, 2.0 * seg.max() - seg.sum())
     else:
         inner = 0.0
     return inner, outer
 
 
+_CODES = {name: code for code, name in enumerate(STATUSES)}
+
+
+def _norms(v):
+    """Row norms of a (B, N) array."""
+    return np.sqrt(np.einsum("bn,bn->b", v, v))
+
+
 def _solve(chain, goals, phi0s, method, beta, tol, max_iter, damping, max_step, patience):
-    """The shared loop, vectorized over B goals; goals (B, N), phi0s (B, M)."""
-    B = goals.shape[0]
-    phi = phi0s.copy()
-    e, J = chain._fk_and_jacobian(phi)
-    err = np.linalg.norm(goals - e, axis=1)
-    best_phi, best_err, best_e = phi.copy(), err.copy(), e.copy()
-    since_best = np.zeros(B, dtype=int)
-    iterations = np.zeros(B, dtype=int)
-    status = np.full(B, "max_iter", dtype=object)
-    hist_phis, hist_errors = [phi.copy()], [err.copy()]
+    """The shared loop, vectorized over B goals; goals (B, N), phi0s (B, M).
+
+    The working arrays hold only the goals still iterating; when some stop, their rows
+    leave the working set, and their history is carried forward unchanged.
+    """
+    B, M = phi0s.shape
+    lower, upper, limited = chain.lower, chain.upper, chain.has_limits
+    lam0 = 1e-3 * _scale(chain)
     inner, outer = _reach_shell(chain)
-    scale_length = _scale(chain)
-    dist = np.linalg.norm(goals - chain.base[: chain.e_size], axis=1)
-    beyond_reach = (dist > outer + tol) | (dist < inner - tol)
-    # no pose comes closer than this to a goal outside the reach shell
-    closest_possible = np.maximum(dist - outer, inner - dist)
-    active = np.arange(B)
+    dist = _norms(goals - chain.base[: chain.e_size])
+    beyond = (dist > outer + tol) | (dist < inner - tol)
+    floor = np.maximum(dist - outer, inner - dist) + tol  # no pose comes closer, beyond reach
 
-    for _ in range(max_iter + 1):
-        # --- stopping rules, for the goals still active ---------------------------------------
-        r = goals[active] - e[active]
-        done = np.full(active.size, "", dtype=object)
-        done[err[active] <= tol] = "converged"
-        grad = np.einsum("bnm,bn->bm", J[active], r)  # -d/dΦ of ½|g - e|²
-        p = phi[active]
-        blocked = ((p <= chain.lower) & (grad < 0)) | ((p >= chain.upper) & (grad > 0))
-        grad = np.where(blocked, 0.0, grad)
-        scale = np.linalg.norm(J[active], axis=(1, 2)) * err[active]
-        stationary = np.linalg.norm(grad, axis=1) <= 1e-12 * scale
-        as_close_as_can_be = beyond_reach[active] & (err[active] <= closest_possible[active] + tol)
-        stuck = (done == "") & (stationary | as_close_as_can_be | (since_best[active] >= patience))
-        done[stuck] = np.where(beyond_reach[active][stuck], "unreachable", "stalled")
+    status = np.full(B, _CODES["max_iter"])
+    iterations = np.zeros(B, dtype=int)
+    idx, g, phi = np.arange(B), goals, phi0s.copy()
+    e, J = chain._fk_and_jacobian(phi)
+    r = g - e
+    err = _norms(r)
+    since = np.zeros(B, dtype=int)
+    best_phi, best_err, best_e = phi.copy(), err.copy(), e.copy()
+    history = [(idx, phi, err)]
+
+    for k in range(max_iter + 1):
+        # --- stopping rules -----------------------------------------------------------------
+        code = np.where(err <= tol, _CODES["converged"], -1)
+        grad = np.einsum("bnm,bn->bm", J, r)  # -d/dΦ of ½|g - e|²
+        if limited:
+            grad = np.where(((phi <= lower) & (grad < 0)) | ((phi >= upper) & (grad > 0)), 0, grad)
+        stationary = (np.einsum("bm,bm->b", grad, grad)
+                      <= 1e-24 * np.einsum("bnm,bnm->b", J, J) * err**2)
+        stuck = stationary | (since >= patience) | (beyond & (err <= floor))
+        code = np.where((code < 0) & stuck,
+                        np.where(beyond, _CODES["unreachable"], _CODES["stalled"]), code)
         if method == "inverse":
-            cond = np.linalg.cond(J[active])
-            singular = (done == "") & ~(cond < SINGULAR_COND)
-            done[singular] = "singular"
-        finished = done != ""
-        status[active[finished]] = done[finished]
-        active = active[~finished]
-        if active.size == 0 or len(hist_phis) > max_iter:
-            break
+            code[(code < 0) & ~(np.linalg.cond(J) < SINGULAR_COND)] = _CODES["singular"]
+        if k == max_iter:
+            code[code < 0] = _CODES["max_iter"]
+        stop = code >= 0
+        if stop.any():
+            status[idx[stop]] = code[stop]
+            go = ~stop
+            idx, g, phi, e, J, r, err = idx[go], g[go], phi[go], e[go], J[go], r[go], err[go]
+            since, beyond, floor = since[go], beyond[go], floor[go]
+            if idx.size == 0:
+                break
 
-        # --- one step for every active goal -------------------------------------------------
+        # --- one step: Δe = β (g − e), ΔΦ from J and Δe, Φ = Φ + ΔΦ -------------------------
         if method == "ccd":
-            new = ccd_sweep(chain, phi[active], goals[active], beta)
+            phi = ccd_sweep(chain, phi, g, beta)
         else:
-            de = beta * (goals[active] - e[active])  # Δe = β (g − e)
-            norm = np.linalg.norm(de, axis=1, keepdims=True)  # clamp |Δe| (Buss 2004)
-            de = de * np.minimum(1.0, max_step / np.maximum(norm, _TINY))
-            Ja = J[active]
-            lam = _damping(de, damping, scale_length)
-            dphi = STEPS[method](Ja, de, lam)  # ΔΦ = J⁻¹ Δe (or its stand-in)
-            if chain.has_limits:  # joints pinned at a limit drop out of J, then step again
-                p = phi[active]
-                pinned = ((p <= chain.lower) & (dphi < 0)) | ((p >= chain.upper) & (dphi > 0))
+            de = beta * r
+            de *= np.minimum(1.0, max_step / np.maximum(_norms(de), _TINY))[:, None]  # Buss
+            lam = _damping(de, damping, lam0)
+            dphi = STEPS[method](J, de, lam)  # ΔΦ = J⁻¹ Δe (or its stand-in)
+            if limited and method != "inverse":  # joints pinned at a limit leave J; step again
+                pinned = ((phi <= lower) & (dphi < 0)) | ((phi >= upper) & (dphi > 0))
                 rows = np.flatnonzero(pinned.any(axis=1))
-                if rows.size and method != "inverse":
-                    Jm = np.where(pinned[rows][:, None, :], 0.0, Ja[rows])
+                if rows.size:
+                    Jm = np.where(pinned[rows][:, None, :], 0.0, J[rows])
                     dphi[rows] = STEPS[method](Jm, de[rows], lam[rows])
-            new = chain.clamp(phi[active] + dphi)  # Φ = Φ + ΔΦ, within the limits
-        phi[active] = new
-        e_new, J_new = chain._fk_and_jacobian(new)  # compute the new e vector (and J)
-        e[active], J[active] = e_new, J_new
-        err[active] = np.linalg.norm(goals[active] - e_new, axis=1)
-        iterations[active] += 1
-        hist_phis.append(phi.copy())
-        hist_errors.append(err.copy())
+            phi = np.clip(phi + dphi, lower, upper)  # within the limits
+        e, J = chain._fk_and_jacobian(phi)  # compute the new e vector (and J)
+        r = g - e
+        err = _norms(r)
+        iterations[idx] += 1
+        history.append((idx, phi, err))
 
-        improved = err[active] < best_err[active] * (1.0 - 1e-12) - 1e-300
-        better = active[improved]
-        best_phi[better], best_err[better], best_e[better] = phi[better], err[better], e[better]
-        since_best[better] = 0
-        since_best[active[~improved]] += 1
+        improved = err < best_err[idx] * (1.0 - 1e-12)
+        if improved.any():
+            better = idx[improved]
+            best_phi[better], best_err[better], best_e[better] = (
+                phi[improved], err[improved], e[improved])
+        since = np.where(improved, 0, since + 1)
 
     # a pose reached on the last allowed step still counts
-    status[(status == "max_iter") & (best_err <= tol)] = "converged"
+    status[(status == _CODES["max_iter"]) & (best_err <= tol)] = _CODES["converged"]
+    hist_phis = np.empty((len(history), B, M))
+    hist_errors = np.empty((len(history), B))
+    hist_phis[0], hist_errors[0] = phi0s, history[0][2]
+    for k in range(1, len(history)):  # carry every goal's last pose forward
+        rows, p, er = history[k]
+        hist_phis[k], hist_errors[k] = hist_phis[k - 1], hist_errors[k - 1]
+        hist_phis[k, rows], hist_errors[k, rows] = p, er
+    names = np.array(STATUSES)
     return IKBatchResult(
         phi=best_phi,
-        converged=status == "converged",
-        status=status.astype(str),
+        converged=status == _CODES["converged"],
+        status=names[status],
         iterations=iterations,
         error=best_err,
         e=best_e,
         goals=goals,
         method=method,
-        hist_phis=np.stack(hist_phis),
-        hist_errors=np.stack(hist_errors),
+        hist_phis=hist_phis,
+        hist_errors=hist_errors,
     )
 
 
