@@ -124,6 +124,9 @@ class IKResult:
         The end effector at ``phi``.
     goal : ndarray, shape (N,)
     method : str
+    restarts : int
+        How many random restarts were used (``restarts=`` option); each restart's jump to
+        its new start pose is one entry in ``phis``.
     """
 
     phi: np.ndarray
@@ -136,11 +139,13 @@ class IKResult:
     e: np.ndarray
     goal: np.ndarray
     method: str
+    restarts: int = 0
 
     def __repr__(self) -> str:
+        again = f", restarts={self.restarts}" if self.restarts else ""
         return (
             f"IKResult(method={self.method!r}, status={self.status!r}, "
-            f"iterations={self.iterations}, error={self.error:.2e},\n"
+            f"iterations={self.iterations}, error={self.error:.2e}{again},\n"
             f"         phi={_fmt(self.phi)})"
         )
 
@@ -157,28 +162,52 @@ class IKBatchResult(Sequence):
         self.phi, self.converged, self.status = phi, converged, status
         self.iterations, self.error, self.e = iterations, error, e
         self.goals, self.method = goals, method
-        self._hist_phis, self._hist_errors = hist_phis, hist_errors
+        self.restarts = np.zeros(len(phi), dtype=int)
+        # one (rows, phis (K, b, M), errors (K, b), steps (b,)) per attempt
+        self._attempts = [(np.arange(len(phi)), hist_phis, hist_errors, iterations.copy())]
 
     def __len__(self) -> int:
         return self.phi.shape[0]
+
+    def _history(self, b):
+        phis, errors = [], []
+        for rows, hist_phis, hist_errors, steps in self._attempts:
+            j = np.searchsorted(rows, b)
+            if j < rows.size and rows[j] == b:
+                phis.append(hist_phis[: steps[j] + 1, j])
+                errors.append(hist_errors[: steps[j] + 1, j])
+        return np.concatenate(phis), np.concatenate(errors)
 
     def __getitem__(self, index):
         if isinstance(index, slice):
             return [self[i] for i in range(*index.indices(len(self)))]
         b = range(len(self))[index]
-        n = int(self.iterations[b])
+        phis, errors = self._history(b)
         return IKResult(
             phi=self.phi[b].copy(),
             converged=bool(self.converged[b]),
             status=str(self.status[b]),
-            iterations=n,
+            iterations=int(self.iterations[b]),
             error=float(self.error[b]),
-            phis=self._hist_phis[: n + 1, b].copy(),
-            errors=self._hist_errors[: n + 1, b].copy(),
+            phis=phis,
+            errors=errors,
             e=self.e[b].copy(),
             goal=self.goals[b].copy(),
             method=self.method,
+            restarts=int(self.restarts[b]),
         )
+
+    def _merge_restart(self, rows, attempt: IKBatchResult, k: int):
+        """Fold a restart of ``rows`` in: the better pose wins; histories are joined."""
+        self.restarts[rows] = k
+        self.iterations[rows] += attempt.iterations + 1  # the jump to the new start is a step
+        take = attempt.error <= self.error[rows]
+        won = rows[take]
+        self.phi[won], self.e[won], self.error[won] = (
+            attempt.phi[take], attempt.e[take], attempt.error[take])
+        self.status[won], self.converged[won] = attempt.status[take], attempt.converged[take]
+        _, hist_phis, hist_errors, steps = attempt._attempts[0]
+        self._attempts.append((rows, hist_phis, hist_errors, steps))
 
     @property
     def success_rate(self) -> float:
@@ -207,6 +236,14 @@ def _check_options(chain, method, beta, tol, max_iter, damping, max_step, patien
     max_step = 0.25 * scale if max_step is None else as_float("max_step", max_step, positive=True)
     return (check_beta(beta), check_tol(tol), check_max_iter(max_iter), damping, max_step,
             check_max_iter(patience, "patience"))
+
+
+def _check_restarts(restarts, seed):
+    if isinstance(restarts, bool) or not isinstance(restarts, (int, np.integer)) or restarts < 0:
+        raise ValueError(f"restarts must be an integer >= 0, got {restarts!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    return int(restarts), int(seed)
 
 
 def _scale(chain: Chain) -> float:
@@ -344,6 +381,24 @@ def _solve(chain, goals, phi0s, method, beta, tol, max_iter, damping, max_step, 
     )
 
 
+def _restart_pose(chain, seed, k, goal, phi0):
+    """The k-th random restart for one goal: seeded by (seed, k, goal, phi0) alone, so a goal
+    gets the same restarts whether it is solved alone or in a batch."""
+    words = np.frombuffer(np.concatenate([goal, phi0]).tobytes(), dtype=np.uint32)
+    return chain.sample_phi(np.random.default_rng([seed, k, *words.tolist()]))
+
+
+def _solve_with_restarts(chain, goals, phi0s, method, options, restarts, seed):
+    result = _solve(chain, goals, phi0s, method, *options)
+    for k in range(1, restarts + 1):
+        rows = np.flatnonzero(np.isin(result.status, ("stalled", "max_iter")))
+        if rows.size == 0:
+            break
+        starts = np.array([_restart_pose(chain, seed, k, goals[b], phi0s[b]) for b in rows])
+        result._merge_restart(rows, _solve(chain, goals[rows], starts, method, *options), k)
+    return result
+
+
 def _start_poses(chain, phi0, B):
     if phi0 is None:
         lo, hi = chain.lower, chain.upper
@@ -368,7 +423,7 @@ def _start_poses(chain, phi0, B):
 
 
 def solve_ik(chain, goal, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=200, *,
-             damping=None, max_step=None, patience=10) -> IKResult:
+             damping=None, max_step=None, patience=10, restarts=0, seed=0) -> IKResult:
     """Move the end effector to ``goal``: the lecture's basic Jacobian IK loop.
 
     Parameters
@@ -402,6 +457,12 @@ def solve_ik(chain, goal, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=
         Default: 0.25 × the chain's reach.
     patience : int
         Stop (``"stalled"`` or ``"unreachable"``) after this many steps without a new best.
+    restarts : int
+        When a descent ends ``"stalled"`` or ``"max_iter"``, try again up to this many times
+        from random poses within the joint limits (each try has ``max_iter`` iterations);
+        the best pose of all tries is returned.
+    seed : int
+        Seeds the restart poses, together with the goal and ``phi0``.
 
     Returns
     -------
@@ -425,15 +486,16 @@ def solve_ik(chain, goal, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=
     >>> solve_ik(arm, goal=[3.0, 0.5]).status
     'unreachable'
     """
-    beta, tol, max_iter, damping, max_step, patience = _check_options(
-        chain, method, beta, tol, max_iter, damping, max_step, patience)
+    options = _check_options(chain, method, beta, tol, max_iter, damping, max_step, patience)
+    restarts, seed = _check_restarts(restarts, seed)
     g = chain.check_goal(goal)[None]
-    return _solve(chain, g, _start_poses(chain, phi0, 1), method, beta, tol, max_iter,
-                  damping, max_step, patience)[0]
+    return _solve_with_restarts(chain, g, _start_poses(chain, phi0, 1), method, options,
+                                restarts, seed)[0]
 
 
 def solve_ik_batch(chain, goals, phi0=None, method="dls", beta=1.0, tol=1e-6, max_iter=200, *,
-                   damping=None, max_step=None, patience=10) -> IKBatchResult:
+                   damping=None, max_step=None, patience=10, restarts=0,
+                   seed=0) -> IKBatchResult:
     """:func:`solve_ik` for many goals at once, vectorized over the goals.
 
     Every goal runs the same loop as :func:`solve_ik` would run for it alone (same statuses,
@@ -462,10 +524,10 @@ def solve_ik_batch(chain, goals, phi0=None, method="dls", beta=1.0, tol=1e-6, ma
     >>> rs[0].status
     'converged'
     """
-    beta, tol, max_iter, damping, max_step, patience = _check_options(
-        chain, method, beta, tol, max_iter, damping, max_step, patience)
+    options = _check_options(chain, method, beta, tol, max_iter, damping, max_step, patience)
+    restarts, seed = _check_restarts(restarts, seed)
     goals = as_array("goals", goals, (None, chain.e_size))
     if goals.shape[0] == 0:
         raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size})")
-    return _solve(chain, goals, _start_poses(chain, phi0, goals.shape[0]), method, beta, tol,
-                  max_iter, damping, max_step, patience)
+    return _solve_with_restarts(chain, goals, _start_poses(chain, phi0, goals.shape[0]),
+                                method, options, restarts, seed)

@@ -171,3 +171,39 @@ def test_results_read_well():
     assert repr(rs) == ("IKBatchResult(method='dls', goals=2, "
                         "status={'converged': 1, 'unreachable': 1})")
     assert rs[-1].status == "unreachable" and len(rs[0:2]) == 2
+
+
+def test_restarts_rescue_a_stalled_start():
+    arm = ll.planar_arm([1.0, 1.0])
+    # stretched along x with the goal on x: J^T (g - e) = 0, no first-order step helps
+    stuck = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0])
+    assert stuck.status == "stalled" and stuck.restarts == 0
+    r = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0], restarts=3)
+    assert r.status == "converged" and r.restarts >= 1
+    np.testing.assert_allclose(arm.end_effector(r.phi), [1.2, 0.0], atol=1e-6)
+    assert r.phis.shape == (r.iterations + 1, 2) and r.errors.shape == (r.iterations + 1,)
+    np.testing.assert_allclose(r.phis[0], [0.0, 0.0])
+    assert "restarts=" in repr(r)
+
+
+def test_restarts_give_the_same_answers_alone_and_in_a_batch():
+    chain = seven_joint_arm(limits=True)
+    goals = reachable_goals(chain, 30, seed=8)
+    rng = np.random.default_rng(9)
+    starts = chain.sample_phi(rng, 30)
+    batch = ll.solve_ik_batch(chain, goals, phi0=starts, max_iter=8, restarts=4, seed=3)
+    assert batch.restarts.max() >= 1  # the budget is tight enough that some goals restart
+    for b in range(30):
+        single = ll.solve_ik(chain, goals[b], phi0=starts[b], max_iter=8, restarts=4, seed=3)
+        assert (single.status, single.restarts) == (batch[b].status, batch[b].restarts)
+        np.testing.assert_allclose(single.phis, batch[b].phis, atol=1e-9)
+        assert all(chain.within_limits(p) for p in single.phis)
+
+
+def test_restarts_reach_every_reachable_goal_of_the_limited_arm_from_random_starts():
+    chain = seven_joint_arm(limits=True)
+    goals = reachable_goals(chain, 200, seed=10)
+    starts = chain.sample_phi(np.random.default_rng(11), 200)
+    rs = ll.solve_ik_batch(chain, goals, phi0=starts, restarts=5)
+    assert measured_success(chain, rs, goals) == 1.0
+    assert all(chain.within_limits(p) for p in rs.phi)
