@@ -21,6 +21,7 @@ from .derivatives import (
     numerical_jacobian,
 )
 from .descent import DescentResult, gradient_descent
+from . import robots
 from .ik import IKBatchResult, IKResult, solve_ik, solve_ik_batch
 from .transforms import rotation, transform_direction, transform_point, translation
 
@@ -41,6 +42,7 @@ __all__ = [
     "gradient_descent",
     "numerical_jacobian",
     "planar_arm",
+    "robots",
     "rotation",
     "solve_ik",
     "solve_ik_batch",

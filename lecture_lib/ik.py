@@ -399,14 +399,19 @@ def _solve_with_restarts(chain, goals, phi0s, method, options, restarts, seed):
     return result
 
 
+def default_phi0(chain: Chain) -> np.ndarray:
+    """The start pose when none is given: zeros, except where 0 is outside a joint's limits,
+    which then starts in the middle of its range (or at its one finite limit)."""
+    lo, hi = chain.lower, chain.upper
+    both = np.isfinite(lo) & np.isfinite(hi)
+    mid = np.where(both, 0.5 * (np.where(both, lo, 0) + np.where(both, hi, 0)),
+                   np.clip(0.0, lo, hi))
+    return np.where((lo <= 0.0) & (hi >= 0.0), 0.0, mid)
+
+
 def _start_poses(chain, phi0, B):
     if phi0 is None:
-        lo, hi = chain.lower, chain.upper
-        both = np.isfinite(lo) & np.isfinite(hi)
-        mid = np.where(both, 0.5 * (np.where(both, lo, 0) + np.where(both, hi, 0)),
-                       np.clip(0.0, lo, hi))
-        start = np.where((lo <= 0.0) & (hi >= 0.0), 0.0, mid)
-        return np.tile(start, (B, 1))
+        return np.tile(default_phi0(chain), (B, 1))
     arr = np.asarray(phi0, dtype=float) if np.ndim(phi0) else phi0
     if np.ndim(arr) == 2:
         phis = as_array("phi0", arr, (B, chain.dof))

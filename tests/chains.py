@@ -6,18 +6,8 @@ import lecture_lib as ll
 
 
 def seven_joint_arm(limits: bool = False) -> ll.Chain:
-    """A 7-hinge spatial arm with the Franka Panda's published geometry (DH offsets, metres).
-
-    With ``limits=True`` it gets the Panda's published joint limits (radians).
-    """
-    lim = [(-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
-           (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973)]
-    spec = [((0, 0, 0.333), (0, 0, 1)), ((0, 0, 0), (0, 1, 0)), ((0, 0, 0.316), (0, 0, 1)),
-            ((0.0825, 0, 0), (0, -1, 0)), ((-0.0825, 0, 0.384), (0, 0, 1)),
-            ((0, 0, 0), (0, -1, 0)), ((0.088, 0, 0), (0, 0, -1))]
-    joints = [ll.Hinge(offset=o, axis=a, limits=lim[i] if limits else None)
-              for i, (o, a) in enumerate(spec)]
-    return ll.Chain(joints, tip=(0, 0, -0.107))
+    """The Panda's 7-hinge geometry, without its limits unless asked."""
+    return ll.robots.panda(limits=limits)
 
 
 CHAINS = {

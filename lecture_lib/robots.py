@@ -1,0 +1,36 @@
+"""Ready-made chains for examples, tests and benchmarks."""
+
+from __future__ import annotations
+
+from .chain import Chain, Hinge
+
+#: The Franka Emika Panda's published joint limits (radians), joints 1 to 7.
+PANDA_LIMITS = ((-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
+                (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973))
+
+
+def panda(limits: bool = True) -> Chain:
+    """The Franka Emika Panda arm (7 hinges) from its published kinematic parameters.
+
+    The manufacturer's modified Denavit-Hartenberg table (metres: d1 = 0.333, d3 = 0.316,
+    a4 = 0.0825, a5 = -0.0825, d5 = 0.384, a7 = 0.088, flange 0.107), written the lecture's
+    way: at Φ = 0 every frame is aligned with the world, so each joint is an offset rᵢ and
+    an axis aᵢ, and the end effector is the flange centre.
+
+    Parameters
+    ----------
+    limits : bool
+        Give each joint its published limits (:data:`PANDA_LIMITS`).
+
+    Examples
+    --------
+    >>> arm = panda()
+    >>> arm.dof, [round(float(v), 4) for v in arm.end_effector([0] * 7)]
+    (7, [0.088, 0.0, 0.926])
+    """
+    spec = [((0, 0, 0.333), (0, 0, 1)), ((0, 0, 0), (0, 1, 0)), ((0, 0, 0.316), (0, 0, 1)),
+            ((0.0825, 0, 0), (0, -1, 0)), ((-0.0825, 0, 0.384), (0, 0, 1)),
+            ((0, 0, 0), (0, -1, 0)), ((0.088, 0, 0), (0, 0, -1))]
+    joints = [Hinge(offset=r, axis=a, limits=PANDA_LIMITS[i] if limits else None)
+              for i, (r, a) in enumerate(spec)]
+    return Chain(joints, tip=(0, 0, -0.107))
