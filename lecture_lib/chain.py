@@ -17,8 +17,6 @@ from ._validation import as_array, as_float, as_vector, check_choice, unit_vecto
 from .derivatives import numerical_jacobian as _numerical_jacobian
 from .transforms import skew
 
-_YZX, _ZXY = [1, 2, 0], [2, 0, 1]  # index orders for a vectorized cross product
-
 
 def _check_limits(limits, kind):
     if limits is None:
@@ -117,9 +115,6 @@ class Chain:
         K = np.array([skew(a) for a in self._axes])
         self._K, self._K2 = K, K @ K
         self._has_slider = not bool(np.all(self._is_hinge))
-        # per joint, the constant columns the FK pass multiplies by R_parent: [r a K K^2]
-        self._columns = np.concatenate(
-            [self._offsets[:, :, None], self._axes[:, :, None], K, self._K2], axis=2)
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
         self.lower = np.array([lo for lo, _ in lims])
         self.upper = np.array([hi for _, hi in lims])
@@ -219,7 +214,7 @@ class Chain:
         """The solver's FK pass for a batch of poses (B, M): pivots, axes and e.
 
         The same recurrence as ``W_i = W_{i-1} L_i``, with each W's rotation R and
-        translation t kept apart, so one matrix product per joint serves the whole batch::
+        translation t kept apart, so each product serves the whole batch at once::
 
             r'_i = R_{i-1} r_i + t_{i-1}              (pivot, w = 1)
             a'_i = R_{i-1} a_i                        (axis,  w = 0)
@@ -237,25 +232,38 @@ class Chain:
         R[:] = np.eye(3)
         t = np.zeros((B, 3))
         for i in range(M):
-            # R_{i-1} [r_i | a_i | K_i | K_i^2] for every pose at once: (B*3, 3) @ (3, 8)
-            P = (R.reshape(B * 3, 3) @ self._columns[i]).reshape(B, 3, 8)
-            pivots[:, i] = P[:, :, 0] + t
-            axes[:, i] = P[:, :, 1]
+            rows = R.reshape(B * 3, 3)  # R_{i-1} for every pose, as one tall matrix
+            pivot = pivots[:, i]
+            pivot[:] = (rows @ self._offsets[i]).reshape(B, 3)
+            pivot += t
+            axes[:, i] = (rows @ self._axes[i]).reshape(B, 3)
             if self._is_hinge[i]:
-                s, c = sin[:, i, None, None], one_minus_cos[:, i, None, None]
-                R = R + s * P[:, :, 2:5] + c * P[:, :, 5:8]
-                t = pivots[:, i]
+                # R_i = R_{i-1} + sin(phi) R_{i-1} K + (1 - cos(phi)) R_{i-1} K^2, in place
+                RK = (rows @ self._K[i]).reshape(B, 3, 3)
+                RK *= sin[:, i, None, None]
+                RK2 = (rows @ self._K2[i]).reshape(B, 3, 3)
+                RK2 *= one_minus_cos[:, i, None, None]
+                RK += RK2
+                RK += R
+                R, t = RK, pivot
             else:
-                t = pivots[:, i] + phis[:, i, None] * axes[:, i]
-        e = (R.reshape(B * 3, 3) @ self.tip).reshape(B, 3) + t
+                t = pivot + phis[:, i, None] * axes[:, i]
+        e = (R.reshape(B * 3, 3) @ self.tip).reshape(B, 3)
+        e += t
         return pivots, axes, e
 
     def _jacobian(self, pivots, axes, e) -> np.ndarray:
         """(B, 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
         d = e[:, None, :] - pivots
-        cross = axes[..., _YZX] * d[..., _ZXY] - axes[..., _ZXY] * d[..., _YZX]
-        cols = np.where(self._is_hinge[:, None], cross, axes) if self._has_slider else cross
-        return np.swapaxes(cols, 1, 2)
+        ax, ay, az = axes[..., 0], axes[..., 1], axes[..., 2]
+        dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
+        J = np.empty((e.shape[0], 3, pivots.shape[1]))
+        np.subtract(ay * dz, az * dy, out=J[:, 0])
+        np.subtract(az * dx, ax * dz, out=J[:, 1])
+        np.subtract(ax * dy, ay * dx, out=J[:, 2])
+        if self._has_slider:
+            J[:, :, ~self._is_hinge] = np.swapaxes(axes[:, ~self._is_hinge], 1, 2)
+        return J
 
     def _fk_and_jacobian(self, phis: np.ndarray):
         """End effectors (B, N) and Jacobians (B, N, M) of a batch, from one FK pass."""
@@ -333,9 +341,22 @@ class PlanarArm(Chain):
             for i in range(M)
         ]
         super().__init__(joints, tip=(self.lengths[-1], 0.0, 0.0))
+        self._lengths = np.array(self.lengths)
 
     def __repr__(self) -> str:
         return f"planar_arm({list(self.lengths)})"
+
+    def _kinematics(self, phis: np.ndarray):
+        """The lecture's closed form, for every link at once: link i points along the sum
+        of the angles before it, e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
+        B, M = phis.shape
+        theta = np.cumsum(phis, axis=1)
+        ends = np.zeros((B, M + 1, 3))
+        np.cumsum(self._lengths * np.cos(theta), axis=1, out=ends[:, 1:, 0])
+        np.cumsum(self._lengths * np.sin(theta), axis=1, out=ends[:, 1:, 1])
+        axes = np.zeros((B, M, 3))
+        axes[..., 2] = 1.0
+        return ends[:, :-1], axes, ends[:, -1].copy()
 
 
 def planar_arm(lengths, limits=None) -> PlanarArm:

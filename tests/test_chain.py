@@ -141,3 +141,16 @@ def test_sample_phi_respects_limits(rng):
     phis = arm.sample_phi(rng, 500)
     assert phis.shape == (500, 3)
     assert all(arm.within_limits(p) for p in phis)
+
+
+def test_planar_closed_form_matches_the_generic_chain(rng):
+    arm = ll.planar_arm(rng.uniform(0.2, 1.5, size=5))
+    generic = ll.Chain(arm.joints, tip=arm.tip)
+    for phi in arm.sample_phi(rng, 20):
+        np.testing.assert_allclose(arm.joint_positions(phi), generic.joint_positions(phi)[:, :2],
+                                   atol=1e-12)
+        np.testing.assert_allclose(arm.jacobian(phi), generic.jacobian(phi)[:2], atol=1e-12)
+        np.testing.assert_allclose(arm.joint_axes(phi), generic.joint_axes(phi), atol=1e-12)
+        W = arm.world_matrices(phi)
+        np.testing.assert_allclose(ll.transform_point(W[-1], arm.tip)[:2], arm.end_effector(phi),
+                                   atol=1e-12)
