@@ -28,11 +28,17 @@ from .descent import gradient_descent
 from .ik import METHODS, solve_ik
 
 
+def css_class(name: str) -> str:
+    """The CSS class that marks control ``name`` for a browser test: ``goal_x`` -> ``ik-goal-x``."""
+    return "ik-" + name.replace("_", "-")
+
+
 def slider(name: str, value: float, lo: float, hi: float, step: float = 0.01,
            description: str | None = None, readout_format: str = ".2f") -> widgets.FloatSlider:
     """A FloatSlider whose default lies inside its range, with the CSS class ``ik-<name>``.
 
-    The class lets a browser test find the slider (``.ik-phi1 [role='slider']``).
+    The class (underscores become hyphens: :func:`css_class`) lets a browser test find the
+    slider, e.g. ``.ik-goal-x [role='slider']``.
     """
     if not lo <= value <= hi:
         raise ValueError(f"slider {name!r}: value {value} must lie in [{lo}, {hi}]")
@@ -40,7 +46,7 @@ def slider(name: str, value: float, lo: float, hi: float, step: float = 0.01,
                             description=description if description is not None else name,
                             readout_format=readout_format, continuous_update=True,
                             layout=widgets.Layout(width="420px"))
-    s.add_class(f"ik-{name}")
+    s.add_class(css_class(name))
     return s
 
 
@@ -172,7 +178,7 @@ def int_slider(name: str, value: int, lo: int, hi: int,
     s = widgets.IntSlider(value=value, min=lo, max=hi, step=1,
                           description=description if description is not None else name,
                           continuous_update=True, layout=widgets.Layout(width="420px"))
-    s.add_class(f"ik-{name}")
+    s.add_class(css_class(name))
     return s
 
 
@@ -203,7 +209,8 @@ def secant_demo(f=None, dfdx=None, x: float = 1.0, dx: float = 1.0,
     Returns
     -------
     Demo
-        Controls ``x``, ``dx``; artists ``curve``, ``secant``, ``rise_run``, ``tangent``;
+        Controls ``x``, ``dx``; artists ``curve``, ``secant`` (the two points),
+        ``secant_line`` (the secant extended), ``rise_run``, ``tangent``;
         ``state`` holds ``quotient`` = Δf/Δx, ``exact`` = df/dx and ``error``.
     """
     if f is None:
@@ -214,11 +221,15 @@ def secant_demo(f=None, dfdx=None, x: float = 1.0, dx: float = 1.0,
         def dfdx(t):
             return derivative(f, t)
 
+    controls = {"x": slider("x", x, *x_range),
+                "dx": slider("dx", dx, *dx_range, step=0.001, description="Δx",
+                             readout_format=".3f")}
     lo, hi = x_range[0] - 0.5, x_range[1] + dx_range[1]
     fig, ax = new_figure(figsize=(6, 4))
     artists = {"curve": plotting.draw_function(ax, f, lo, hi)}
     artists["tangent"] = plotting.draw_tangent(ax, x, f(x), dfdx(x), label="tangent, slope df/dx")
     artists["rise_run"] = plotting.draw_rise_run(ax, f, x, dx)
+    artists["secant_line"] = plotting.draw_secant_line(ax, f, x, dx)
     artists["secant"] = plotting.draw_secant(ax, f, x, dx, label="secant, slope Δf/Δx")
     ys = artists["curve"].get_ydata()
     pad = 0.1 * (ys.max() - ys.min())
@@ -228,15 +239,13 @@ def secant_demo(f=None, dfdx=None, x: float = 1.0, dx: float = 1.0,
     ax.set_ylabel("f(x)")
     ax.legend(loc="upper left")
     fig.tight_layout()
-    controls = {"x": slider("x", x, *x_range),
-                "dx": slider("dx", dx, *dx_range, step=0.001, description="Δx",
-                             readout_format=".3f")}
     readout = widgets.HTML()
 
     def update(x, dx):
         quotient = (f(x + dx) - f(x)) / dx  # Δf/Δx
         exact = float(dfdx(x))
         plotting.update_secant(artists["secant"], f, x, dx)
+        plotting.update_secant_line(artists["secant_line"], f, x, dx)
         plotting.update_rise_run(artists["rise_run"], f, x, dx)
         plotting.update_tangent(artists["tangent"], x, f(x), exact)
         error = quotient - exact
@@ -448,7 +457,10 @@ def _chain_figure(chain, figsize):
         kw = {"subplot_kw": {"projection": "3d"},
               "gridspec_kw": {"left": 0.02, "right": 0.92, "bottom": 0.06, "top": 0.94}}
     fig, ax = new_figure(figsize=figsize, **kw)
-    plotting.frame_chain(ax, chain)
+    # in 3-D, a box a little smaller than the full reach: the chain shows larger, and only
+    # a (nearly) stretched pose pokes out of it
+    reach = chain.reach if np.isfinite(chain.reach) else 2.0
+    plotting.frame_chain(ax, chain, margin=-0.2 * reach if chain.e_size == 3 else 0.15)
     if chain.e_size == 3:
         ax.view_init(elev=25, azim=-60)
     return fig, ax
@@ -474,7 +486,8 @@ def fk_demo(chain=None, phi=None, title: str = "forward kinematics") -> Demo:
     -------
     Demo
         Controls ``phi1`` … ``phiM``; ``artists["chain"]`` is what
-        :func:`~lecture_lib.plotting.draw_chain` made; ``state`` holds ``phi`` and ``e``.
+        :func:`~lecture_lib.plotting.draw_chain` made (and, in 3-D, ``artists["shadow"]``
+        its shadow on the floor); ``state`` holds ``phi`` and ``e``.
 
     Examples
     --------
@@ -488,12 +501,16 @@ def fk_demo(chain=None, phi=None, title: str = "forward kinematics") -> Demo:
     fig, ax = _chain_figure(chain, (5.0, 4.5) if chain.e_size == 3 else (5.0, 4.0))
     ax.set_title(title)
     artists = {"chain": plotting.draw_chain(ax, chain, phi)}
+    if chain.e_size == 3:
+        artists["shadow"] = plotting.draw_shadow(ax, chain, phi)
     controls = _joint_sliders(chain, phi)
     readout = widgets.HTML()
 
     def update(**values):
         phi = np.array([values[f"phi{i + 1}"] for i in range(chain.dof)])
         plotting.update_chain(artists["chain"], chain, phi)
+        if "shadow" in artists:
+            plotting.update_shadow(artists["shadow"], chain, phi)
         e = chain.end_effector(phi)
         readout.value = f"<code>Φ = {_vec(phi)}  →  e = f(Φ) = {_vec(e)}</code>"
         return {"phi": phi, "e": e}
@@ -555,7 +572,7 @@ def jacobian_demo(chain=None, phi=None, scale: float = 0.5, singular_tol: float 
         sigma_min = float(np.linalg.svd(J, compute_uv=False)[-1])
         state = {"phi": phi, "e": e, "J": J, "sigma_min": sigma_min}
         if J.shape[0] == J.shape[1]:
-            state["det"] = float(np.linalg.det(J))
+            state["det"] = float(np.round(np.linalg.det(J), 12)) + 0.0  # no "-0.000"
             measure = f"det J = {state['det']:+.3f}"
             state["singular"] = abs(state["det"]) < singular_tol
         else:
@@ -617,9 +634,15 @@ def ik_demo(chain=None, goal_x: float = -0.9, goal_y: float = 1.1, beta: float =
     goal = np.array([goal_x, goal_y])
 
     fig, (ax, ax_err) = new_figure(1, 2, figsize=(9.0, 4.0),
-                                   gridspec_kw={"width_ratios": [1.0, 1.1]})
-    plotting.frame_chain(ax, chain)
+                                   gridspec_kw={"width_ratios": [1.0, 1.1], "wspace": 0.35})
+    plotting.frame_chain(ax, chain, margin=0.2 * chain.reach)  # room for every goal
     ax.set_title(title)
+    t = np.linspace(0.0, 2.0 * np.pi, 181)
+    lengths = np.linalg.norm(chain.joint_positions(np.zeros(chain.dof))[1:]
+                             - chain.joint_positions(np.zeros(chain.dof))[:-1], axis=1)
+    for radius in (lengths.sum(), 2.0 * lengths.max() - lengths.sum()):
+        if radius > 0:  # the workspace: goals between these circles can be reached
+            ax.plot(radius * np.cos(t), radius * np.sin(t), ":", color="0.6", linewidth=1)
     artists = {
         "start": plotting.draw_chain(ax, chain, phi0, color="0.6", alpha=0.5, base=False,
                                      tip=False, zorder=2),
@@ -675,7 +698,7 @@ def ik_demo(chain=None, goal_x: float = -0.9, goal_y: float = 1.1, beta: float =
         ax_err.set_xlim(-0.5, max(r.iterations, 1) + 0.5)
         readout.value = (
             f"<code>{r.method}: status = {r.status}, iterations = {r.iterations}, "
-            f"final error = {r.error:.2e}</code><br>"
+            f"best error = {r.error:.2e}</code><br>"
             f"<code>iteration k = {k}: Φ = {_vec(phi)}, e = {_vec(e)}, "
             f"|g − e| = {r.errors[k]:.2e}</code>")
         return {"result": r, "k": k, "phi": phi, "e": e, "path": path, "goal": goal}
@@ -683,7 +706,7 @@ def ik_demo(chain=None, goal_x: float = -0.9, goal_y: float = 1.1, beta: float =
     return Demo(fig, artists, controls, readout, update, title=title)
 
 
-def jacobian3d_demo(chain=None, phi=None, axis_length: float = 0.4, scale: float = 0.5,
+def jacobian3d_demo(chain=None, phi=None, axis_length: float = 0.5, scale: float = 0.5,
                     title: str = "the Jacobian in 3-D") -> Demo:
     """A spatial chain's geometric Jacobian: world axes at the pivots, columns at e.
 
@@ -705,8 +728,8 @@ def jacobian3d_demo(chain=None, phi=None, axis_length: float = 0.4, scale: float
     Returns
     -------
     Demo
-        ``artists``: ``"chain"``, ``"axes"`` and ``"columns"`` (draw_vectors dicts, one
-        arrow per joint); ``state``: ``phi``, ``e``, ``J``, ``pivots``, ``axes``.
+        ``artists``: ``"chain"``, ``"shadow"``, ``"axes"`` and ``"columns"`` (draw_vectors
+        dicts, one arrow per joint); ``state``: ``phi``, ``e``, ``J``, ``pivots``, ``axes``.
     """
     if chain is None:
         from .chain import Chain, Hinge
@@ -725,6 +748,7 @@ def jacobian3d_demo(chain=None, phi=None, axis_length: float = 0.4, scale: float
     pivots = chain.joint_positions(phi)[:-1]
     artists = {
         "chain": plotting.draw_chain(ax, chain, phi),
+        "shadow": plotting.draw_shadow(ax, chain, phi),
         "axes": plotting.draw_vectors(ax, pivots, axis_length * chain.joint_axes(phi),
                                       colors=colors),
         "columns": plotting.draw_jacobian_columns(ax, chain, phi, scale=scale, colors=colors,
@@ -739,6 +763,7 @@ def jacobian3d_demo(chain=None, phi=None, axis_length: float = 0.4, scale: float
     def update(**values):
         phi = np.array([values[f"phi{i + 1}"] for i in range(chain.dof)])
         points = plotting.update_chain(artists["chain"], chain, phi)
+        plotting.update_shadow(artists["shadow"], chain, phi)
         axes = chain.joint_axes(phi)
         plotting.update_vectors(artists["axes"], points[:-1], axis_length * axes)
         J = plotting.update_jacobian_columns(artists["columns"], chain, phi, scale=scale)
@@ -837,3 +862,77 @@ def ik_methods_demo(chain=None, goal_x: float = 1.2, goal_y: float = 1.0, method
                 "goal_y": slider("goal-y", goal_y, -lim, lim, description="goal y")}
     return Demo(fig=fig, artists={"arms": arms, "curves": curves, "goal": goal_marker},
                 controls=controls, readout=readout, update=update, title="ik_methods_demo")
+
+
+# --- following a goal: IK while the goal moves ------------------------------------------
+def follow_demo(chain=None, phi=None, method: str = "dls", max_iter: int = 50,
+                title: str = "the arm follows the goal") -> Demo:
+    """Drag the goal in 3-D; the arm follows, solving IK from its last pose each time.
+
+    Each slider move runs ``solve_ik(chain, g, phi0=<the last solution>, method=method)``:
+    a warm start, so a small move of the goal takes a few iterations. The goal's trail and
+    the end effector are drawn with the arm.
+
+    Parameters
+    ----------
+    chain : Chain, optional
+        A spatial chain. Default: the Panda arm with its joint limits (:func:`~lecture_lib.
+        robots.panda`), starting from a bent "ready" pose.
+    phi : array_like, shape (M,), optional
+        The start pose; the goal sliders start at its end effector.
+    method : str
+        As for :func:`~lecture_lib.ik.solve_ik`.
+    max_iter : int
+
+    Returns
+    -------
+    Demo
+        Controls ``goal_x``, ``goal_y``, ``goal_z``; ``state``: ``result`` (the last
+        IKResult), ``phi``, ``e``, ``goal``.
+
+    Examples
+    --------
+    >>> demo = follow_demo()
+    >>> r = demo.set(goal_x=0.4).state["result"]
+    >>> r.status, bool(abs(demo.state["e"][0] - 0.4) < 1e-6)
+    ('converged', True)
+    """
+    from .robots import panda
+
+    if chain is None:
+        chain = panda(limits=True)
+        phi = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785] if phi is None else phi
+    if chain.e_size != 3:
+        raise ValueError(f"chain must be a spatial chain (e of size 3), got {chain.e_size}")
+    phi = chain.clamp(np.zeros(chain.dof)) if phi is None else chain.check_phi(phi)
+    e0 = chain.end_effector(phi)
+    fig, ax = _chain_figure(chain, (5.0, 4.5))
+    ax.set_title(title)
+    artists = {
+        "chain": plotting.draw_chain(ax, chain, phi),
+        "goal": ax.plot(*e0[:, None], marker="*", markersize=14, color="C2", zorder=5)[0],
+        "trail": ax.plot(*e0[:, None], color="C2", linewidth=1, alpha=0.6)[0],
+    }
+    reach, base = chain.reach, chain.base
+    controls = {
+        f"goal_{axis}": slider(f"goal_{axis}", round(float(e0[k]), 2),
+                               round(float(base[k] - reach), 2), round(float(base[k] + reach), 2),
+                               description=f"g_{axis}")
+        for k, axis in enumerate("xyz")
+    }
+    readout = widgets.HTML()
+    memory = {"phi": phi, "trail": [e0]}
+
+    def update(goal_x, goal_y, goal_z):
+        goal = np.array([goal_x, goal_y, goal_z])
+        r = solve_ik(chain, goal, phi0=memory["phi"], method=method, max_iter=max_iter)
+        memory["phi"] = r.phi  # warm start for the next move
+        memory["trail"] = (memory["trail"] + [goal])[-200:]
+        plotting.update_chain(artists["chain"], chain, r.phi)
+        artists["goal"].set_data_3d(*goal[:, None])
+        artists["trail"].set_data_3d(*np.array(memory["trail"]).T)
+        readout.value = (f"<code>{r.method}: {r.status} in {r.iterations} iterations, "
+                         f"|g − e| = {r.error:.1e}; e = {_vec(r.e)}</code>")
+        return {"result": r, "phi": r.phi, "e": r.e, "goal": goal}
+
+    return Demo(fig, artists, controls, readout, update, title=title)
