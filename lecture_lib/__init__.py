@@ -12,6 +12,7 @@ ipywidgets) are imported on first use, so ``import lecture_lib`` stays quick.
 
 from importlib import import_module
 
+from . import robots
 from .chain import Chain, Hinge, PlanarArm, Slider, planar_arm
 from .derivatives import (
     ErrorStudy,
@@ -21,7 +22,6 @@ from .derivatives import (
     numerical_jacobian,
 )
 from .descent import DescentResult, gradient_descent
-from . import robots
 from .ik import IKBatchResult, IKResult, solve_ik, solve_ik_batch
 from .transforms import rotation, transform_direction, transform_point, translation
 

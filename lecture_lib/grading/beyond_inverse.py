@@ -1,0 +1,109 @@
+"""Exercise 06_beyond_inverse: when J⁻¹ does not exist: the transpose step and damped least
+squares."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..chain import Chain, Hinge, Slider, planar_arm
+from ..ik import step_dls, step_transpose
+from .core import Case, Task, register
+
+EXERCISE = "06_beyond_inverse"
+
+
+def _reference(J, de, damping):
+    """The library's step rule: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe."""
+    return step_dls(J[None], de[None], np.array([float(damping)]))[0]
+
+
+def _transpose_reference(J, de):
+    """The library's step rule: ΔΦ = α Jᵀ Δe with the best α (0 when J Jᵀ Δe = 0)."""
+    return step_transpose(J[None], de[None])[0]
+
+
+def _systems(rng, hidden):
+    arm2, arm3 = planar_arm([1.0, 1.0]), planar_arm([1.0, 0.8, 0.5])
+    spatial = Chain([Hinge(axis=(0, 0, 1)), Hinge(offset=(0, 0, 0.5), axis=(0, 1, 0)),
+                     Hinge(offset=(1, 0, 0), axis=(0, 1, 0)),
+                     Slider(offset=(0.5, 0, 0), axis=(1, 0, 0))],
+                    tip=(0.2, 0, 0))
+    out = [(arm2.jacobian([0.3, 0.9]), [0.1, -0.2], 0.1, "the 2-link arm, square J"),
+           (arm2.jacobian([0.4, 0.0]), [0.0, 0.3], 0.1,
+            "the arm stretched: J is singular, J⁻¹ does not exist"),
+           (arm3.jacobian([0.2, 0.5, -0.4]), [0.2, 0.1], 0.05, "3 joints, 2 DOFs: J is 2×3"),
+           (spatial.jacobian([0.1, 0.4, -0.3, 0.2]), [0.05, -0.1, 0.2], 0.2,
+            "a 3-D chain, J is 3×4")]
+    for _ in range(10 if hidden else 4):
+        chain = arm3 if rng.random() < 0.5 else spatial
+        phi = np.round(chain.sample_phi(rng), 3)
+        out.append((chain.jacobian(phi), np.round(rng.normal(scale=0.3, size=chain.e_size), 3),
+                    round(float(10 ** rng.uniform(-2, 0)), 3), ""))
+    return out
+
+
+def dls_cases(rng, hidden):
+    cases = []
+    for i, (J, de, damping, about) in enumerate(_systems(rng, hidden)):
+        J, de = np.round(np.asarray(J, dtype=float), 6), np.asarray(de, dtype=float)
+        N = J.shape[0]
+        JJt = J @ J.T
+        mistakes = {
+            "the damping enters squared: J Jᵀ + λ² I, not J Jᵀ + λ I.":
+                J.T @ np.linalg.solve(JJt + damping * np.eye(N), de),
+            "that is the undamped step J⁺ Δe (the pseudo-inverse): add λ² I to J Jᵀ before "
+            "solving.": np.linalg.pinv(J) @ de,
+            "add λ² I, do not subtract it: the damping makes J Jᵀ + λ² I safely invertible.":
+                J.T @ np.linalg.solve(JJt - damping**2 * np.eye(N), de),
+            "you forgot the Jᵀ in front: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe has one entry per joint.":
+                np.linalg.solve(JJt + damping**2 * np.eye(N), de),
+            "that is the plain transpose step Jᵀ Δe.": J.T @ de,
+            "wrong sign: ΔΦ should move e toward the goal, Δe = β (g - e).":
+                -_reference(J, de, damping),
+        }
+        label = f"fixed case {i + 1}" if i < 4 else f"random case {i - 3}"
+        cases.append(Case(label, {"J": J, "de": de, "damping": damping},
+                          _reference(J, de, damping), mistakes, about))
+    return cases
+
+
+def transpose_cases(rng, hidden):
+    systems = _systems(rng, hidden)
+    arm2 = planar_arm([1.0, 1.0])
+    systems.insert(2, (arm2.jacobian([0.0, 0.0]), np.array([0.3, 0.0]), 0.0,
+                       "stretched along x, Δe along the arm: Jᵀ Δe = 0"))
+    cases = []
+    for i, (J, de, _, about) in enumerate(systems):
+        J, de = np.round(np.asarray(J, dtype=float), 6), np.round(np.asarray(de, dtype=float), 6)
+        g = J.T @ de
+        jjt = J @ g
+        alpha = float(de @ jjt / (jjt @ jjt)) if jjt @ jjt > 1e-300 else 0.0
+        mistakes = {
+            "that is Jᵀ Δe with α = 1; scale it by α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖².": g,
+            "α is upside down: α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖², the dot product on top.":
+                (float(jjt @ jjt / (de @ jjt)) if abs(de @ jjt) > 1e-300 else 0.0) * g,
+            "wrong sign: ΔΦ should move e toward the goal, along +Jᵀ Δe.": -alpha * g,
+            "that is the pseudo-inverse step J⁺ Δe; this task asks for the transpose step.":
+                np.linalg.pinv(J) @ de,
+        }
+        label = f"fixed case {i + 1}" if i < 5 else f"random case {i - 4}"
+        cases.append(Case(label, {"J": J, "de": de}, _transpose_reference(J, de), mistakes,
+                          about))
+    return cases
+
+
+TRANSPOSE = register(Task(
+    name="transpose_step", exercise=EXERCISE,
+    title="the transpose step ΔΦ = α Jᵀ Δe, no inverse at all",
+    weight=1.0, timeout=2.0, make_cases=transpose_cases, rtol=1e-7, atol=1e-9,
+    hint="g = J.T @ de; v = J @ g; α = (de @ v) / (v @ v), or 0 when v @ v is 0; "
+         "return α * g.",
+    returns="an ndarray of shape (M,)"))
+
+DLS = register(Task(
+    name="dls_step", exercise=EXERCISE,
+    title="the damped least squares step ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe",
+    weight=2.0, timeout=2.0, make_cases=dls_cases, rtol=1e-7, atol=1e-9,
+    hint="ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe: build A = J @ J.T + damping**2 * np.eye(N), "
+         "then J.T @ np.linalg.solve(A, de).",
+    returns="an ndarray of shape (M,)"))

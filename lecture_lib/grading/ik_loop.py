@@ -1,0 +1,128 @@
+"""Exercise 05_ik_loop: the lecture's basic Jacobian IK loop, Δe = β (g − e), ΔΦ = J⁻¹ Δe."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..chain import planar_arm
+from ..ik import solve_ik
+from .core import Case, Task, fmt, history_hint, register
+
+EXERCISE = "05_ik_loop"
+#: The library clamps |Δe| to keep far goals safe; the lecture's plain loop does not.
+NO_CLAMP = 1e9
+
+
+def _lib_step(arm, phi, goal, beta):
+    r = solve_ik(arm, goal, phi0=phi, method="inverse", beta=beta, tol=1e-300, max_iter=1,
+                 max_step=NO_CLAMP)
+    return r.phis[1] if len(r.phis) > 1 else None
+
+
+def _step_mistakes(arm, phi, goal, beta, as_new_pose=True):
+    J, e = arm.jacobian(phi), arm.end_effector(phi)
+    de = beta * (np.asarray(goal) - e)
+    base = phi if as_new_pose else 0.0
+    out = {
+        "wrong sign: Δe = β (g - e) points from e toward the goal.":
+            base + np.linalg.solve(J, -de),
+        "you left out β: Δe = β (g - e).": base + np.linalg.solve(J, de / beta),
+        "that is the transpose step Jᵀ Δe; this exercise uses ΔΦ = J⁻¹ Δe "
+        "(np.linalg.solve(J, de)).": base + J.T @ de,
+        "solve J ΔΦ = Δe with J itself, not with Jᵀ.": base + np.linalg.solve(J.T, de),
+    }
+    if as_new_pose:
+        out["you returned ΔΦ; return the new pose Φ + ΔΦ."] = np.linalg.solve(J, de)
+    return out
+
+
+def _arm_show(lengths, **rest):
+    parts = [f"arm = ll.planar_arm({list(lengths)})"]
+    parts += [f"{k} = {fmt(v)}" for k, v in rest.items()]
+    return ", ".join(parts)
+
+
+def _draw(rng):
+    """A two-link arm, a start pose away from the stretched (singular) poses, a reachable goal."""
+    lengths = np.round(rng.uniform(0.6, 1.4, 2), 2).tolist()
+    arm = planar_arm(lengths)
+    phi = np.round([rng.uniform(-np.pi, np.pi), rng.choice([-1, 1]) * rng.uniform(0.5, 2.5)], 3)
+    target = np.array([rng.uniform(-np.pi, np.pi), np.sign(phi[1]) * rng.uniform(0.4, 2.6)])
+    goal = np.round(arm.end_effector(target), 3)
+    return lengths, arm, phi, goal
+
+
+def step_cases(rng, hidden):
+    fixed = [([1.0, 1.0], [0.3, 0.9], [1.0, 1.0], 1.0, ""),
+             ([1.0, 1.0], [0.3, 0.9], [1.0, 1.0], 0.5, "the same with β = 0.5"),
+             ([1.5, 0.7], [2.0, -1.2], [0.5, 1.2], 0.2, "")]
+    cases = []
+    for i, (lengths, phi, goal, beta, about) in enumerate(fixed):
+        arm = planar_arm(lengths)
+        phi, goal = np.array(phi), np.array(goal)
+        inputs = {"arm": arm, "phi": phi, "goal": goal, "beta": beta}
+        cases.append(Case(f"fixed case {i + 1}", inputs,
+                          _lib_step(arm, phi, goal, beta), _step_mistakes(arm, phi, goal, beta),
+                          about, shown=_arm_show(lengths, phi=phi, goal=goal, beta=beta)))
+    k = 0
+    while k < (10 if hidden else 4):
+        lengths, arm, phi, goal = _draw(rng)
+        beta = round(float(rng.uniform(0.2, 1.0)), 2)
+        nxt = _lib_step(arm, phi, goal, beta)
+        if nxt is None:
+            continue
+        k += 1
+        cases.append(Case(f"random case {k}", {"arm": arm, "phi": phi, "goal": goal, "beta": beta},
+                          nxt, _step_mistakes(arm, phi, goal, beta), "",
+                          shown=_arm_show(lengths, phi=phi, goal=goal, beta=beta)))
+    return cases
+
+
+def loop_cases(rng, hidden):
+    fixed = [([1.0, 1.0], [0.3, 0.9], [1.0, 1.0], 1.0, 1e-6, 100, ""),
+             ([1.0, 1.0], [0.3, 0.9], [1.0, 1.0], 0.5, 1e-6, 100, "the same with β = 0.5"),
+             ([1.0, 1.0], [0.3, 0.9], [0.2, 1.6], 0.3, 1e-6, 4, "max_iter = 4 stops it first")]
+    draws = [(lengths, np.array(phi), np.array(goal), beta, tol, max_iter, about)
+             for lengths, phi, goal, beta, tol, max_iter, about in fixed]
+    n_random = 10 if hidden else 4
+    while len(draws) < len(fixed) + n_random:
+        lengths, arm, phi, goal = _draw(rng)
+        draws.append((lengths, phi, goal, round(float(rng.uniform(0.4, 1.0)), 2), 1e-6,
+                      int(rng.choice([5, 100])), ""))
+    cases = []
+    for lengths, phi, goal, beta, tol, max_iter, about in draws:
+        arm = planar_arm(lengths)
+        r = solve_ik(arm, goal, phi0=phi, method="inverse", beta=beta, tol=tol,
+                     max_iter=max_iter, max_step=NO_CLAMP)
+        if r.status not in ("converged", "max_iter"):  # a singular J: not the plain loop
+            continue
+        n = len(cases)
+        label = f"fixed case {n + 1}" if n < len(fixed) else f"random case {n - len(fixed) + 1}"
+        cases.append(Case(
+            label, {"arm": arm, "goal": goal, "phi0": phi, "beta": beta, "tol": tol,
+                    "max_iter": max_iter},
+            r.phis, {}, about,
+            shown=_arm_show(lengths, goal=goal, phi0=phi, beta=beta, tol=tol, max_iter=max_iter),
+            extra={"step_mistakes": _step_mistakes(arm, phi, goal, beta)}))
+    return cases
+
+
+def _loop_compare(got, case):
+    return history_hint(got, case, LOOP, "||g - e||")
+
+
+STEP = register(Task(
+    name="ik_step", exercise=EXERCISE,
+    title="one step Φ + J⁻¹ β (g - e)",
+    weight=1.0, timeout=2.0, make_cases=step_cases, rtol=1e-7, atol=1e-9,
+    hint="e = arm.end_effector(phi), J = arm.jacobian(phi), Δe = β (g - e), "
+         "ΔΦ = np.linalg.solve(J, Δe), return phi + ΔΦ.",
+    returns="an ndarray of shape (M,)"))
+
+LOOP = register(Task(
+    name="solve_ik_loop", exercise=EXERCISE,
+    title="the basic Jacobian IK loop, with β and a stopping rule",
+    weight=2.0, timeout=5.0, make_cases=loop_cases, rtol=1e-6, atol=1e-8,
+    hint="each pass: e = FK(Φ); stop if ||g - e|| <= tol; else Φ += J⁻¹ β (g - e) and "
+         "append Φ.",
+    compare=_loop_compare, returns="an ndarray of shape (iterations + 1, M)"))

@@ -1,0 +1,109 @@
+"""`python -m lecture_lib.release`: the student notebooks are exactly what the sources give."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from lecture_lib.grading import EXERCISES, get_task
+from lecture_lib.release import main, release, strip_source, student_version, to_text
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCES = sorted((ROOT / "exercises" / "source").glob("*.ipynb"))
+RELEASED = sorted((ROOT / "exercises").glob("*.ipynb"))
+
+
+def test_one_source_and_one_student_notebook_per_exercise():
+    assert [p.stem for p in SOURCES] == list(EXERCISES)
+    assert [p.stem for p in RELEASED] == list(EXERCISES)
+
+
+def test_no_drift_between_sources_and_released_notebooks(capsys):
+    assert release(check=True) == []
+    assert main(["--check"]) == 0
+    assert "up to date" in capsys.readouterr().out
+
+
+def test_release_writes_the_committed_text(tmp_path):
+    written = release(out_dir=tmp_path)
+    assert [p.name for p in written] == [p.name for p in RELEASED]
+    for path in RELEASED:
+        assert (tmp_path / path.name).read_text(encoding="utf-8") == \
+            path.read_text(encoding="utf-8")
+    assert release(out_dir=tmp_path) == []  # idempotent
+
+
+def test_check_reports_a_stale_notebook(tmp_path, capsys):
+    release(out_dir=tmp_path)
+    stale = tmp_path / RELEASED[0].name
+    stale.write_text(stale.read_text(encoding="utf-8").replace("Task 1", "Task one"),
+                     encoding="utf-8")
+    assert main(["--out", str(tmp_path), "--check"]) == 1
+    assert f"out of date: {stale}" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.stem)
+def test_sources_mark_solutions_and_hidden_tests_for_nbgrader_and_otter(path):
+    nb = nbformat.read(path, as_version=4)
+    assert nb.metadata["lecture_lib"]["exercise"] == path.stem
+    tasks = [t.name for t in EXERCISES[path.stem]]
+    solutions = [c for c in nb.cells if "solution" in c.metadata.get("tags", [])]
+    tests = [c for c in nb.cells if "tests" in c.metadata.get("tags", [])]
+    assert len(solutions) == len(tests) == len(tasks)
+    for name, sol, test in zip(tasks, solutions, tests, strict=True):
+        assert sol.source.startswith(f"def {name}(") and '"""' in sol.source
+        assert "    # BEGIN SOLUTION\n" in sol.source and sol.source.endswith("    # END SOLUTION")
+        assert sol.metadata["nbgrader"]["solution"] is True
+        assert test.source.startswith(f'check("{name}", {name})\n# BEGIN HIDDEN TESTS\n')
+        assert test.source.endswith("# END HIDDEN TESTS")
+        assert test.metadata["nbgrader"]["grade_id"] == f"test_{name}"
+        assert test.metadata["nbgrader"]["points"] == get_task(name).weight
+    for cell in nb.cells:  # committed without outputs
+        assert cell.get("outputs", []) == [] and cell.get("execution_count") is None
+
+
+@pytest.mark.parametrize("path", RELEASED, ids=lambda p: p.stem)
+def test_student_notebooks_have_stubs_and_no_answers(path):
+    text = path.read_text(encoding="utf-8")
+    for word in ("BEGIN SOLUTION", "END SOLUTION", "HIDDEN TESTS", "hidden=True", "nbgrader"):
+        assert word not in text
+    nb = nbformat.read(path, as_version=4)
+    assert nb.metadata["lecture_lib"] == {"exercise": path.stem}
+    for name in (t.name for t in EXERCISES[path.stem]):
+        (sol,) = [c for c in nb.cells if c.source.startswith(f"def {name}(")]
+        assert sol.source.endswith('"""\n    raise NotImplementedError()')
+        assert any(c.source == f'check("{name}", {name})' for c in nb.cells)
+    assert all(c.get("outputs", []) == [] for c in nb.cells)
+
+
+def test_strip_source_keeps_indentation_and_the_visible_test():
+    src = ("def f(x):\n    y = 1\n    # BEGIN SOLUTION\n    y = 2 * x\n    # END SOLUTION\n"
+           "    return y\n")
+    assert strip_source(src) == "def f(x):\n    y = 1\n    raise NotImplementedError()\n" \
+                                "    return y"
+    two = "# BEGIN SOLUTION\na = 1\n# END SOLUTION\nb = 2\n# BEGIN SOLUTION\nc = 3\n# END SOLUTION"
+    assert strip_source(two) == "raise NotImplementedError()\nb = 2\nraise NotImplementedError()"
+    md = "Why?\n\n# BEGIN SOLUTION\nBecause.\n# END SOLUTION"
+    assert strip_source(md, "markdown") == "Why?\n\n_Write your answer here._"
+
+
+@pytest.mark.parametrize("src", [
+    "# BEGIN SOLUTION\nx = 1",
+    "x = 1\n# END SOLUTION",
+    "# BEGIN HIDDEN TESTS\n# BEGIN SOLUTION\n# END SOLUTION\n# END HIDDEN TESTS",
+])
+def test_strip_source_rejects_unbalanced_markers(src):
+    with pytest.raises(ValueError, match="cell"):
+        strip_source(src)
+
+
+def test_student_version_clears_outputs_and_keeps_ids():
+    nb = nbformat.read(SOURCES[2], as_version=4)
+    nb.cells[1].outputs = [nbformat.v4.new_output("stream", text="hi\n")]
+    nb.cells[1].execution_count = 3
+    student = student_version(nb)
+    assert student.cells[1].outputs == [] and student.cells[1].execution_count is None
+    assert [c.id for c in student.cells] == [c.id for c in nb.cells]
+    assert to_text(student).endswith("}\n")
