@@ -38,10 +38,16 @@ def slider(name: str, value: float, lo: float, hi: float, step: float = 0.01,
     """A FloatSlider whose default lies inside its range, with the CSS class ``ik-<name>``.
 
     The class (underscores become hyphens: :func:`css_class`) lets a browser test find the
-    slider, e.g. ``.ik-goal-x [role='slider']``.
+    slider, e.g. ``.ik-goal-x [role='slider']``. The range is rounded inward to multiples of
+    ``step`` and the value to the nearest multiple: a browser slider snaps to the grid
+    ``min + k step``, so this way what Python computes is what the slider shows.
     """
     if not lo <= value <= hi:
         raise ValueError(f"slider {name!r}: value {value} must lie in [{lo}, {hi}]")
+
+    lo = round(float(np.ceil(lo / step - 1e-9)) * step, 10) + 0.0
+    hi = round(float(np.floor(hi / step + 1e-9)) * step, 10) + 0.0
+    value = min(max(round(round(value / step) * step, 10), lo), hi) + 0.0
     s = widgets.FloatSlider(value=value, min=lo, max=hi, step=step,
                             description=description if description is not None else name,
                             readout_format=readout_format, continuous_update=True,
