@@ -18,7 +18,7 @@ from .derivatives import numerical_jacobian as _numerical_jacobian
 from .transforms import skew
 
 
-def _check_limits(limits, kind):
+def _check_limits(limits):
     if limits is None:
         return None
     try:
@@ -40,7 +40,7 @@ class _Joint:
     def __post_init__(self):
         object.__setattr__(self, "offset", tuple(as_vector("offset", self.offset, 3).tolist()))
         object.__setattr__(self, "axis", tuple(unit_vector("axis", self.axis).tolist()))
-        object.__setattr__(self, "limits", _check_limits(self.limits, type(self).__name__))
+        object.__setattr__(self, "limits", _check_limits(self.limits))
 
 
 @dataclass(frozen=True)

@@ -35,6 +35,7 @@ _TINY = 1e-300
 
 
 # --- step rules: (J (B, N, M), Δe (B, N), λ (B,)) -> ΔΦ (B, M) -------------------------------
+# Each works on a batch of B goals at once; for one Jacobian, pass ``J[None]``, ``de[None]``.
 def step_inverse(J, de, damping=None):
     """ΔΦ = J⁻¹ Δe, the lecture's step (square J only)."""
     return np.linalg.solve(J, de[..., None])[..., 0]
@@ -154,7 +155,8 @@ class IKBatchResult(Sequence):
     """Results of :func:`solve_ik_batch`: a sequence of :class:`IKResult`, one per goal.
 
     The per-goal fields are also available as arrays over the batch: ``phi`` (B, M),
-    ``error``, ``iterations``, ``converged`` and ``status`` (B,).
+    ``e`` (B, N), ``goals`` (B, N), and ``error``, ``iterations``, ``converged``,
+    ``status`` and ``restarts``, each (B,).
     """
 
     def __init__(self, *, phi, converged, status, iterations, error, e, goals, method,
