@@ -35,15 +35,12 @@ def problems():
     }
 
 
-def reachable_goals(chain, n, seed):
-    """goal = FK(phi*) for seeded random phi* within the limits."""
-    phis = chain.sample_phi(np.random.default_rng(seed), n)
-    return np.array([chain.end_effector(p) for p in phis])
+reachable_goals = ll.robots.reachable_goals
 
 
 def measured_ok(chain, phis, goals):
     phis = np.atleast_2d(phis)
-    errors = np.linalg.norm(chain._end_effectors(phis) - goals, axis=1)
+    errors = np.linalg.norm(chain.end_effector(phis) - goals, axis=1)
     inside = np.all((phis >= chain.lower - 1e-9) & (phis <= chain.upper + 1e-9), axis=1)
     return (errors <= TOL) & inside
 

@@ -3,32 +3,54 @@
 from __future__ import annotations
 
 import numbers
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any, TypeAlias, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
+
+FloatArray: TypeAlias = NDArray[np.float64]
+T = TypeVar("T")
 
 
-def as_float(name: str, value, *, positive: bool = False) -> float:
+def _reject_complex(name: str, value: object) -> None:
+    if isinstance(value, complex) or np.iscomplexobj(value):
+        raise TypeError(f"{name} must be real, got a complex value: {value!r}")
+
+
+def as_float(name: str, value: object, *, positive: bool = False,
+             allow_inf: bool = False) -> float:
     """Return ``value`` as a finite Python float, or raise naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.ndarray)):
         raise TypeError(f"{name} must be a real number, got {value!r}")
-    arr = np.asarray(value, dtype=float)
+    _reject_complex(name, value)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got {value!r}") from None
     if arr.ndim != 0:
         raise ValueError(f"{name} must be a scalar, got an array of shape {arr.shape}")
     x = float(arr)
-    if not np.isfinite(x):
+    if np.isnan(x) or (not allow_inf and not np.isfinite(x)):
         raise ValueError(f"{name} must be finite, got {x}")
     if positive and x <= 0:
         raise ValueError(f"{name} must be > 0, got {x}")
     return x
 
 
-def as_vector(name: str, value, size: int | None = None) -> np.ndarray:
-    """Return ``value`` as a finite float vector of shape ``(size,)``, or raise naming ``name``."""
+def _float_array(name: str, value: object, what: str) -> FloatArray:
+    _reject_complex(name, value)
     try:
-        arr = np.array(value, dtype=float)
+        return np.array(value, dtype=float)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got a value too large for a float") from None
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a sequence of numbers, got {value!r}") from None
+        raise TypeError(f"{name} must be {what} of numbers, got {value!r}") from None
+
+
+def as_vector(name: str, value: object, size: int | None = None) -> FloatArray:
+    """Return ``value`` as a finite float vector of shape ``(size,)``, or raise naming ``name``."""
+    arr = _float_array(name, value, "a sequence")
     if arr.ndim != 1 or (size is not None and arr.shape[0] != size):
         want = f"({size},)" if size is not None else "(n,)"
         raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
@@ -37,12 +59,9 @@ def as_vector(name: str, value, size: int | None = None) -> np.ndarray:
     return arr
 
 
-def as_array(name: str, value, shape: tuple) -> np.ndarray:
+def as_array(name: str, value: object, shape: Sequence[int | None]) -> FloatArray:
     """Return a finite float array whose shape matches ``shape`` (``None`` = any length)."""
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of numbers, got {value!r}") from None
+    arr = _float_array(name, value, "an array")
     wrong = arr.ndim != len(shape) or any(
         s is not None and a != s for a, s in zip(arr.shape, shape, strict=True))
     if wrong:
@@ -54,7 +73,7 @@ def as_array(name: str, value, shape: tuple) -> np.ndarray:
     return arr
 
 
-def check_beta(beta) -> float:
+def check_beta(beta: object) -> float:
     """The lecture's step scale: 0 < beta <= 1."""
     b = as_float("beta", beta)
     if not 0.0 < b <= 1.0:
@@ -62,35 +81,44 @@ def check_beta(beta) -> float:
     return b
 
 
-def check_tol(tol) -> float:
-    return as_float("tol", tol, positive=True)
+def check_tol(tol: object, name: str = "tol") -> float:
+    return as_float(name, tol, positive=True)
 
 
-def check_max_iter(max_iter, name: str = "max_iter") -> int:
-    if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral):
-        raise TypeError(f"{name} must be an integer >= 1, got {max_iter!r}")
-    if max_iter < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {max_iter}")
-    return int(max_iter)
+def check_count(name: str, value: object, minimum: int = 1) -> int:
+    """An integer >= ``minimum``: TypeError for a non-integer, ValueError when too small."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value}")
+    return int(value)
 
 
-def check_callable(name: str, f) -> Callable:
+def check_max_iter(max_iter: object, name: str = "max_iter") -> int:
+    return check_count(name, max_iter, minimum=1)
+
+
+def check_callable(name: str, f: T) -> T:
     if not callable(f):
         raise TypeError(f"{name} must be a callable, got {type(f).__name__}")
     return f
 
 
-def check_choice(name: str, value, choices) -> str:
-    if value not in choices:
+def check_choice(name: str, value: Any, choices: Sequence[str]) -> str:
+    if not isinstance(value, str) or value not in choices:
         options = ", ".join(repr(c) for c in choices)
         raise ValueError(f"{name} must be one of {options}; got {value!r}")
     return value
 
 
-def unit_vector(name: str, value) -> np.ndarray:
+def unit_vector(name: str, value: object) -> FloatArray:
     """A 3-vector scaled to unit length; a zero vector is rejected."""
     v = as_vector(name, value, 3)
-    n = float(np.linalg.norm(v))
-    if n < 1e-12:
+    scale = float(np.max(np.abs(v)))
+    if scale == 0.0 or not np.isfinite(scale):
         raise ValueError(f"{name} must be a non-zero 3-vector, got {v.tolist()}")
+    v = v / scale  # no overflow in the norm, whatever the size
+    n = float(np.linalg.norm(v))
+    if scale * n < 1e-12:
+        raise ValueError(f"{name} must be a non-zero 3-vector, got {(v * scale).tolist()}")
     return v / n

@@ -9,35 +9,62 @@ identity). The end effector is the point ``tip`` in the last joint's frame:
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple, TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from ._validation import as_array, as_float, as_vector, check_choice, unit_vector
+from ._validation import (
+    FloatArray,
+    as_array,
+    as_float,
+    as_vector,
+    check_choice,
+    check_count,
+    unit_vector,
+)
 from .derivatives import numerical_jacobian as _numerical_jacobian
 from .transforms import skew
 
+_EYE3 = np.eye(3)
+_NEXT, _PREV = [1, 2, 0], [2, 0, 1]  # a x d = a[NEXT] d[PREV] - a[PREV] d[NEXT]
 
-def _check_limits(limits):
+
+def _frozen(arr: NDArray[np.generic]) -> NDArray[np.generic]:
+    arr.setflags(write=False)
+    return arr
+
+
+class Kinematics(NamedTuple):
+    """What one forward-kinematics pass finds (see :meth:`Chain.kinematics`)."""
+
+    pivots: FloatArray  #: r'ᵢ, every joint's pivot in world space, (M, 3) or (B, M, 3)
+    axes: FloatArray  #: a'ᵢ, every joint's axis in world space, (M, 3) or (B, M, 3)
+    e: FloatArray  #: the end effector in world space, (3,) or (B, 3)
+
+
+def _check_limits(limits: object) -> tuple[float, float] | None:
+    """A joint's (lower, upper): real numbers, lower <= upper; ±inf for "no limit"."""
     if limits is None:
         return None
-    try:
-        lo, hi = (float(v) for v in limits)
-    except (TypeError, ValueError):
-        raise TypeError(f"limits must be None or a pair (lower, upper), got {limits!r}") from None
-    if np.isnan(lo) or np.isnan(hi) or lo > hi:
-        raise ValueError(
-            f"limits must be a pair (lower, upper) with lower <= upper, got {limits!r}")
+    if isinstance(limits, (str, bytes)) or np.ndim(limits) != 1 or len(limits) != 2:  # type: ignore[arg-type]
+        raise TypeError(f"limits must be None or a pair (lower, upper), got {limits!r}")
+    lo, hi = (as_float("limits", v, allow_inf=True) for v in limits)  # type: ignore[attr-defined]
+    if lo > hi or lo == np.inf or hi == -np.inf:
+        raise ValueError(f"limits must be a pair (lower, upper) with lower <= upper, "
+                         f"lower < inf and upper > -inf, got {limits!r}")
     return (lo, hi)
 
 
 @dataclass(frozen=True)
 class _Joint:
-    offset: tuple = (0.0, 0.0, 0.0)
-    axis: tuple = (0.0, 0.0, 1.0)
-    limits: tuple | None = None
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    limits: tuple[float, float] | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "offset", tuple(as_vector("offset", self.offset, 3).tolist()))
         object.__setattr__(self, "axis", tuple(unit_vector("axis", self.axis).tolist()))
         object.__setattr__(self, "limits", _check_limits(self.limits))
@@ -73,6 +100,9 @@ class Slider(_Joint):
     """
 
 
+Joint: TypeAlias = "Hinge | Slider"
+
+
 class Chain:
     """A linear chain of hinges and sliders from the base to the end effector.
 
@@ -97,34 +127,40 @@ class Chain:
     """
 
     #: Number of end-effector components e has (3 for a spatial chain).
-    e_size = 3
+    e_size: int = 3
 
-    def __init__(self, joints, tip=(0.0, 0.0, 0.0)):
-        joints = tuple(joints) if not isinstance(joints, _Joint) else (joints,)
+    def __init__(self, joints: Sequence[Joint] | Joint, tip: ArrayLike = (0.0, 0.0, 0.0)):
+        if isinstance(joints, _Joint):
+            joints = (joints,)
+        if isinstance(joints, (str, bytes)) or not isinstance(joints, Iterable):
+            raise TypeError(f"joints must be a sequence of Hinge or Slider, got {joints!r}")
+        joints = tuple(joints)
         if not joints:
             raise ValueError("joints must hold at least one Hinge or Slider, got none")
         for i, joint in enumerate(joints):
             if not isinstance(joint, (Hinge, Slider)):
                 raise TypeError(f"joints[{i}] must be a Hinge or a Slider, got {joint!r}")
-        self.joints = joints
-        self.tip = as_vector("tip", tip, 3)
-        self.tip.setflags(write=False)
+        self.joints: tuple[Joint, ...] = joints
+        self.tip = _frozen(as_vector("tip", tip, 3))
         self._offsets = np.array([j.offset for j in joints])
         self._axes = np.array([j.axis for j in joints])
-        self._is_hinge = np.array([isinstance(j, Hinge) for j in joints])
-        K = np.array([skew(a) for a in self._axes])
+        self._is_hinge = _frozen(np.array([isinstance(j, Hinge) for j in joints]))
+        # Rodrigues' K and K² per joint; zero for a slider, so its rotation is I
+        K = np.array([skew(a) if isinstance(j, Hinge) else np.zeros((3, 3))
+                      for j, a in zip(joints, self._axes, strict=True)])
         self._K, self._K2 = K, K @ K
         self._has_slider = not bool(np.all(self._is_hinge))
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
-        self.lower = np.array([lo for lo, _ in lims])
-        self.upper = np.array([hi for _, hi in lims])
-        for arr in (self.lower, self.upper):
-            arr.setflags(write=False)
+        self.lower = _frozen(np.array([lo for lo, _ in lims]))
+        self.upper = _frozen(np.array([hi for _, hi in lims]))
         self._limited = bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
         # the pivot-to-pivot segments, then the last pivot to the tip (constant for hinges)
-        self._segments = np.linalg.norm(np.vstack([self._offsets[1:], self.tip[None]]), axis=1)
+        self._segments = _frozen(
+            np.linalg.norm(np.vstack([self._offsets[1:], self.tip[None]]), axis=1))
         travel = np.where(self._is_hinge, 0.0, np.maximum(np.abs(self.lower), np.abs(self.upper)))
-        self._reach = float(self._segments.sum() + travel.sum())
+        outer = float(self._segments.sum() + travel.sum())
+        inner = max(0.0, 2.0 * float(self._segments.max()) - float(self._segments.sum()))
+        self._shell = (inner if not self._has_slider else 0.0, outer)
 
     def __repr__(self) -> str:
         joints = ",\n       ".join(repr(j) for j in self.joints)
@@ -142,33 +178,64 @@ class Chain:
         return self._limited
 
     @property
-    def base(self) -> np.ndarray:
+    def is_hinge(self) -> NDArray[np.bool_]:
+        """Which joints are hinges (the rest are sliders), shape (M,), read-only."""
+        return self._is_hinge
+
+    @property
+    def base(self) -> FloatArray:
         """r'₁, the first pivot, which no joint moves."""
         return self._offsets[0].copy()
 
     @property
+    def segments(self) -> FloatArray:
+        """|r_{i+1}| for each joint, then |tip|: the chain's rigid lengths, shape (M,)."""
+        return self._segments
+
+    @property
     def reach(self) -> float:
         """An upper bound on ``|e - base|`` over all poses (``inf`` with a free slider)."""
-        return self._reach
+        return self._shell[1]
+
+    @property
+    def shell(self) -> tuple[float, float]:
+        """(inner, outer) bounds on ``|e - base|`` over all poses: no pose puts the end
+        effector nearer the base than ``inner`` or farther than ``outer``.
+
+        ``outer`` is the sum of the segments (plus each slider's largest travel);
+        ``inner = max(0, 2 max(segments) - sum(segments))`` for a chain of hinges (the
+        longest segment folded back on all the others), 0 with a slider.
+
+        Examples
+        --------
+        >>> planar_arm([1.0, 0.5]).shell
+        (0.5, 1.5)
+        """
+        return self._shell
 
     # --- validation helpers ------------------------------------------------------------------
-    def check_phi(self, phi, name: str = "phi") -> np.ndarray:
-        """``phi`` as a finite float array of shape (M,), or a ValueError naming ``name``."""
+    def check_phi(self, phi: ArrayLike, name: str = "phi", *, batch: bool = False) -> FloatArray:
+        """``phi`` as a finite float array of shape (M,) (or (B, M) with ``batch=True``),
+        or a ValueError naming ``name``."""
+        if batch and np.ndim(phi) == 2:
+            return as_array(name, phi, (None, self.dof))
         return as_vector(name, phi, self.dof)
 
-    def check_goal(self, goal, name: str = "goal") -> np.ndarray:
+    def check_goal(self, goal: ArrayLike, name: str = "goal") -> FloatArray:
         """``goal`` as a finite float array of shape (N,), N = ``e_size``."""
         return as_vector(name, goal, self.e_size)
 
-    def clamp(self, phi) -> np.ndarray:
-        """``phi`` projected into the joint limits."""
-        return np.clip(np.asarray(phi, dtype=float), self.lower, self.upper)
+    def clamp(self, phi: ArrayLike) -> FloatArray:
+        """``phi`` (M,) or (B, M) projected into the joint limits."""
+        return np.clip(self.check_phi(phi, batch=True), self.lower, self.upper)
 
-    def within_limits(self, phi, atol: float = 1e-12) -> bool:
-        phi = np.asarray(phi, dtype=float)
-        return bool(np.all(phi >= self.lower - atol) and np.all(phi <= self.upper + atol))
+    def within_limits(self, phi: ArrayLike, atol: float = 1e-12) -> bool:
+        """Whether every joint of ``phi`` (M,) or (B, M) is within its limits (± ``atol``)."""
+        arr = self.check_phi(phi, batch=True)
+        atol = as_float("atol", atol)
+        return bool(np.all(arr >= self.lower - atol) and np.all(arr <= self.upper + atol))
 
-    def sample_phi(self, rng, n: int | None = None) -> np.ndarray:
+    def sample_phi(self, rng: np.random.Generator, n: int | None = None) -> FloatArray:
         """Random poses, uniform within the limits.
 
         A free hinge draws from [-π, π], a free slider from [-1, 1].
@@ -179,57 +246,67 @@ class Chain:
         n : int, optional
             ``None``: one pose, shape (M,); else shape (n, M).
         """
+        if not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator, got {rng!r}")
         free = np.where(self._is_hinge, np.pi, 1.0)
         lo = np.where(np.isfinite(self.lower), self.lower, -free)
         hi = np.where(np.isfinite(self.upper), self.upper, free)
-        size = (self.dof,) if n is None else (n, self.dof)
-        return rng.uniform(lo, hi, size=size)
+        if n is None:
+            return rng.uniform(lo, hi, size=self.dof)
+        return rng.uniform(lo, hi, size=(check_count("n", n, minimum=0), self.dof))
 
-    # --- forward kinematics (batched inside, one pose outside) --------------------------------
-    def _local(self, phis: np.ndarray) -> np.ndarray:
-        """L_i for a batch of poses: (B, M) -> (B, M, 4, 4)."""
-        B, M = phis.shape
-        L = np.zeros((B, M, 4, 4))
+    # --- forward kinematics ----------------------------------------------------------------
+    def _local(self, phis: FloatArray) -> FloatArray:
+        """L_i for poses (..., M) -> (..., M, 4, 4)."""
+        L = np.zeros((*phis.shape, 4, 4))
         L[..., 3, 3] = 1.0
         s, c = np.sin(phis)[..., None, None], np.cos(phis)[..., None, None]
-        # Rodrigues for hinges, R = I + sin(phi) K + (1 - cos(phi)) K^2; identity for sliders
-        R = np.eye(3) + s * self._K + (1.0 - c) * self._K2
-        L[..., :3, :3] = np.where(self._is_hinge[:, None, None], R, np.eye(3))
+        # Rodrigues for hinges, R = I + sin(phi) K + (1 - cos(phi)) K^2 (K = 0: slider, R = I)
+        L[..., :3, :3] = np.eye(3) + s * self._K + (1.0 - c) * self._K2
         # translation r_i, plus phi_i a_i along a slider
         travel = np.where(self._is_hinge, 0.0, phis)[..., None] * self._axes
         L[..., :3, 3] = self._offsets + travel
         return L
 
-    def _world(self, phis: np.ndarray) -> np.ndarray:
-        """W_i = W_{i-1} L_i for a batch of poses, as the lecture builds them: (B, M, 4, 4)."""
-        L = self._local(phis)
-        W = np.empty_like(L)
-        parent = np.eye(4)  # the base's parent frame: the world
-        for i in range(phis.shape[1]):
-            W[:, i] = parent @ L[:, i]
-            parent = W[:, i]
-        return W
+    def _kinematics_one(self, phi: FloatArray) -> Kinematics:
+        """One pose: every local rotation at once, then W_i = W_{i-1} L_i joint by joint.
 
-    def _kinematics(self, phis: np.ndarray):
-        """The solver's FK pass for a batch of poses (B, M): pivots, axes and e.
+        With R_i the rotation of W_i: a'_i = R_{i-1} a_i; the step to the next pivot is
+        R_{i-1} r_i (plus φ_i a'_i after a slider); the pivots are their running sum.
+        """
+        M = phi.shape[0]
+        s, c = np.sin(phi)[:, None, None], np.cos(phi)[:, None, None]
+        local = s * self._K
+        local += (1.0 - c) * self._K2
+        local += _EYE3
+        R = np.empty((M + 1, 3, 3))
+        R[0] = _EYE3
+        for i in range(M):
+            np.matmul(R[i], local[i], out=R[i + 1])
+        axes = (R[:M] @ self._axes[:, :, None])[..., 0]
+        steps = np.empty((M + 1, 3))
+        steps[:M] = (R[:M] @ self._offsets[:, :, None])[..., 0]
+        steps[M] = R[M] @ self.tip
+        if self._has_slider:
+            steps[1:] += np.where(self._is_hinge, 0.0, phi)[:, None] * axes
+        points = np.cumsum(steps, axis=0)
+        return Kinematics(points[:M], axes, points[M])
 
-        The same recurrence as ``W_i = W_{i-1} L_i``, with each W's rotation R and
-        translation t kept apart, so each product serves the whole batch at once::
+    def _kinematics_batch(self, phis: FloatArray) -> Kinematics:
+        """Many poses (B, M): the same recurrence, each product serving the whole batch::
 
             r'_i = R_{i-1} r_i + t_{i-1}              (pivot, w = 1)
             a'_i = R_{i-1} a_i                        (axis,  w = 0)
             hinge:  R_i = R_{i-1} (I + sin(phi_i) K_i + (1 - cos(phi_i)) K_i^2),  t_i = r'_i
             slider: R_i = R_{i-1},                    t_i = r'_i + phi_i a'_i
             e = R_M tip + t_M
-
-        Returns pivots r' (B, M, 3), axes a' (B, M, 3) and end effectors e (B, 3).
         """
         B, M = phis.shape
         pivots = np.empty((B, M, 3))
         axes = np.empty((B, M, 3))
         sin, one_minus_cos = np.sin(phis), 1.0 - np.cos(phis)
         R = np.empty((B, 3, 3))
-        R[:] = np.eye(3)
+        R[:] = _EYE3
         t = np.zeros((B, 3))
         for i in range(M):
             rows = R.reshape(B * 3, 3)  # R_{i-1} for every pose, as one tall matrix
@@ -250,68 +327,88 @@ class Chain:
                 t = pivot + phis[:, i, None] * axes[:, i]
         e = (R.reshape(B * 3, 3) @ self.tip).reshape(B, 3)
         e += t
-        return pivots, axes, e
+        return Kinematics(pivots, axes, e)
 
-    def _jacobian(self, pivots, axes, e) -> np.ndarray:
-        """(B, 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
-        d = e[:, None, :] - pivots
-        ax, ay, az = axes[..., 0], axes[..., 1], axes[..., 2]
-        dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
-        J = np.empty((e.shape[0], 3, pivots.shape[1]))
-        np.subtract(ay * dz, az * dy, out=J[:, 0])
-        np.subtract(az * dx, ax * dz, out=J[:, 1])
-        np.subtract(ax * dy, ay * dx, out=J[:, 2])
+    def _pass(self, phi: FloatArray) -> Kinematics:
+        return self._kinematics_one(phi) if phi.ndim == 1 else self._kinematics_batch(phi)
+
+    def _columns(self, k: Kinematics) -> FloatArray:
+        """(..., 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
+        a, d = k.axes, k.e[..., None, :] - k.pivots
+        J = a[..., _NEXT] * d[..., _PREV]
+        J -= a[..., _PREV] * d[..., _NEXT]
         if self._has_slider:
-            J[:, :, ~self._is_hinge] = np.swapaxes(axes[:, ~self._is_hinge], 1, 2)
-        return J
+            J[..., ~self._is_hinge, :] = a[..., ~self._is_hinge, :]
+        return np.swapaxes(J, -1, -2)
 
-    def _fk_and_jacobian(self, phis: np.ndarray):
-        """End effectors (B, N) and Jacobians (B, N, M) of a batch, from one FK pass."""
-        pivots, axes, e = self._kinematics(phis)
-        n = self.e_size
-        return e[:, :n], self._jacobian(pivots, axes, e)[:, :n, :]
-
-    def _end_effectors(self, phis: np.ndarray) -> np.ndarray:
-        return self._kinematics(phis)[2][:, : self.e_size]
-
-    # --- public, one pose ----------------------------------------------------------------------
-    def local_matrices(self, phi) -> np.ndarray:
-        """L_i = T(rᵢ) R(aᵢ, φᵢ) (slider: T(rᵢ) T(φᵢ aᵢ)) for every joint, shape (M, 4, 4)."""
-        return self._local(self.check_phi(phi)[None])[0]
-
-    def world_matrices(self, phi) -> np.ndarray:
-        """W_i = W_{i-1} L_i for every joint, shape (M, 4, 4)."""
-        return self._world(self.check_phi(phi)[None])[0]
-
-    def joint_positions(self, phi) -> np.ndarray:
-        """Every pivot r'ᵢ, then the end effector: shape (M + 1, N), for drawing the chain."""
-        pivots, _, e = self._kinematics(self.check_phi(phi)[None])
-        return np.vstack([pivots[0], e])[:, : self.e_size]
-
-    def joint_axes(self, phi) -> np.ndarray:
-        """Every world axis a'ᵢ = W_parent · aᵢ (as a direction), shape (M, 3)."""
-        return self._kinematics(self.check_phi(phi)[None])[1][0]
-
-    def end_effector(self, phi) -> np.ndarray:
-        """e = f(Φ), shape (N,).
+    # --- public -----------------------------------------------------------------------------
+    def kinematics(self, phi: ArrayLike) -> Kinematics:
+        """One forward-kinematics pass: the world pivots r'ᵢ, axes a'ᵢ and e, all in 3-D.
 
         Parameters
         ----------
-        phi : array_like, shape (M,)
-        """
-        return self._end_effectors(self.check_phi(phi)[None])[0]
+        phi : array_like, shape (M,) or (B, M)
+            One pose, or a batch of B poses.
 
-    def jacobian(self, phi) -> np.ndarray:
-        """The geometric Jacobian J(e, Φ) = de/dΦ, shape (N, M).
+        Returns
+        -------
+        Kinematics
+            ``pivots`` (M, 3), ``axes`` (M, 3) and ``e`` (3,); with a leading B for a batch.
+        """
+        return self._pass(self.check_phi(phi, batch=True))
+
+    def local_matrices(self, phi: ArrayLike) -> FloatArray:
+        """L_i = T(rᵢ) R(aᵢ, φᵢ) (slider: T(rᵢ) T(φᵢ aᵢ)) for every joint, shape (M, 4, 4)."""
+        return self._local(self.check_phi(phi))
+
+    def world_matrices(self, phi: ArrayLike) -> FloatArray:
+        """W_i = W_{i-1} L_i for every joint, shape (M, 4, 4): the lecture's construction."""
+        L = self._local(self.check_phi(phi))
+        W = np.empty_like(L)
+        parent = np.eye(4)  # the base's parent frame: the world
+        for i in range(self.dof):
+            W[i] = parent @ L[i]
+            parent = W[i]
+        return W
+
+    def joint_positions(self, phi: ArrayLike) -> FloatArray:
+        """Every pivot r'ᵢ, then the end effector: shape (M + 1, N) (or (B, M + 1, N)),
+        for drawing the chain."""
+        k = self.kinematics(phi)
+        return np.concatenate([k.pivots, k.e[..., None, :]], axis=-2)[..., : self.e_size]
+
+    def joint_axes(self, phi: ArrayLike) -> FloatArray:
+        """Every world axis a'ᵢ = W_parent · aᵢ (as a direction), shape (M, 3) (or (B, M, 3))."""
+        return self.kinematics(phi).axes
+
+    def end_effector(self, phi: ArrayLike) -> FloatArray:
+        """e = f(Φ), shape (N,); for a batch of poses (B, M), shape (B, N).
+
+        Parameters
+        ----------
+        phi : array_like, shape (M,) or (B, M)
+        """
+        return self.kinematics(phi).e[..., : self.e_size]
+
+    def jacobian(self, phi: ArrayLike) -> FloatArray:
+        """The geometric Jacobian J(e, Φ) = de/dΦ, shape (N, M) (or (B, N, M) for a batch).
 
         .. math:: \\frac{\\partial \\mathbf{e}}{\\partial \\phi_i} = \\mathbf{a}'_i \\times
                   (\\mathbf{e} - \\mathbf{r}'_i)
 
         for a hinge; a slider's column is a'ᵢ itself. All columns come from one FK pass.
         """
-        return self._fk_and_jacobian(self.check_phi(phi)[None])[1][0]
+        return self.fk_and_jacobian(phi)[1]
 
-    def numerical_jacobian(self, phi, h=None, method: str = "central") -> np.ndarray:
+    def fk_and_jacobian(self, phi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """e (N,) and J (N, M) from one FK pass, what each IK iteration needs; for a batch
+        of poses (B, M), shapes (B, N) and (B, N, M)."""
+        k = self.kinematics(phi)
+        n = self.e_size
+        return k.e[..., :n], self._columns(k)[..., :n, :]
+
+    def numerical_jacobian(self, phi: ArrayLike, h: float | None = None,
+                           method: str = "central") -> FloatArray:
         """J by finite differences of :meth:`end_effector`: the lecture's fallback."""
         check_choice("method", method, ("forward", "backward", "central"))
         return _numerical_jacobian(self.end_effector, self.check_phi(phi), h=h, method=method)
@@ -325,41 +422,43 @@ class PlanarArm(Chain):
 
     e_size = 2
 
-    def __init__(self, lengths, limits=None):
+    def __init__(self, lengths: Sequence[float], limits: object = None):
         self.lengths = tuple(lengths)
         M = len(self.lengths)
-        if limits is None or np.ndim(limits) == 1:
+        if limits is None or np.ndim(limits) == 1:  # type: ignore[arg-type]
             per_joint = [limits] * M
         else:
-            per_joint = list(limits)
+            per_joint = list(limits)  # type: ignore[call-overload]
             if len(per_joint) != M:
                 raise ValueError(f"limits must hold one (lower, upper) pair per link ({M}), "
                                  f"got {len(per_joint)}")
         joints = [
             Hinge(offset=(0.0 if i == 0 else self.lengths[i - 1], 0.0, 0.0), axis=(0, 0, 1),
-                  limits=per_joint[i])
+                  limits=per_joint[i])  # type: ignore[arg-type]
             for i in range(M)
         ]
         super().__init__(joints, tip=(self.lengths[-1], 0.0, 0.0))
         self._lengths = np.array(self.lengths)
+        self._up = np.zeros((M, 3))
+        self._up[:, 2] = 1.0
+        self._up.setflags(write=False)
 
     def __repr__(self) -> str:
         return f"planar_arm({list(self.lengths)})"
 
-    def _kinematics(self, phis: np.ndarray):
-        """The lecture's closed form, for every link at once: link i points along the sum
-        of the angles before it, e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
-        B, M = phis.shape
-        theta = np.cumsum(phis, axis=1)
-        ends = np.zeros((B, M + 1, 3))
-        np.cumsum(self._lengths * np.cos(theta), axis=1, out=ends[:, 1:, 0])
-        np.cumsum(self._lengths * np.sin(theta), axis=1, out=ends[:, 1:, 1])
-        axes = np.zeros((B, M, 3))
-        axes[..., 2] = 1.0
-        return ends[:, :-1], axes, ends[:, -1].copy()
+    def _pass(self, phi: FloatArray) -> Kinematics:
+        """The lecture's closed form, for every link at once (and every pose of a batch):
+        link i points along the sum of the angles before it,
+        e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
+        theta = np.cumsum(phi, axis=-1)
+        ends = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
+        np.cumsum(self._lengths * np.cos(theta), axis=-1, out=ends[..., 1:, 0])
+        np.cumsum(self._lengths * np.sin(theta), axis=-1, out=ends[..., 1:, 1])
+        axes = np.broadcast_to(self._up, (*phi.shape, 3))
+        return Kinematics(ends[..., :-1, :], axes, ends[..., -1, :])
 
 
-def planar_arm(lengths, limits=None) -> PlanarArm:
+def planar_arm(lengths: ArrayLike, limits: object = None) -> PlanarArm:
     """A planar arm of z-axis hinges with the given link lengths, in the xy-plane.
 
     For two links (the lecture's arm):

@@ -16,7 +16,7 @@ import numpy as np
 from ._validation import as_float, check_beta, check_callable, check_max_iter, check_tol
 from .derivatives import derivative
 
-STATUSES = ("converged", "max_iter", "stuck")
+STATUSES = ("converged", "max_iter", "stalled")
 
 
 @dataclass(frozen=True, repr=False)
@@ -29,9 +29,9 @@ class DescentResult:
         The best x found (smallest ``|g - f(x)|``); never worse than ``x0``.
     converged : bool
         ``|g - f(x)| <= tol``.
-    status : {"converged", "max_iter", "stuck"}
-        ``stuck``: the slope vanished, the step left the finite numbers, or no step improved
-        the error for ``patience`` iterations.
+    status : {"converged", "max_iter", "stalled"}
+        ``stalled`` (the lecture's "stuck"): the slope vanished, the step left the finite
+        numbers, or no step improved the error for ``patience`` iterations.
     iterations : int
         Steps taken, ``len(xs) - 1``.
     xs, fs : ndarray, shape (iterations + 1,)
@@ -92,7 +92,7 @@ def gradient_descent(
     max_iter : int
         At most this many steps.
     patience : int
-        Give up as ``"stuck"`` after this many steps in a row that did not beat the best error.
+        Give up as ``"stalled"`` after this many steps in a row that did not beat the best error.
 
     Returns
     -------
@@ -119,7 +119,7 @@ def gradient_descent(
     At a zero slope there is no tangent to follow:
 
     >>> gradient_descent(lambda x: x**2, 0.0, goal=2.0).status
-    'stuck'
+    'stalled'
     """
     check_callable("f", f)
     if dfdx is not None:
@@ -132,7 +132,7 @@ def gradient_descent(
     patience = check_max_iter(patience, "patience")
 
     def value(x):
-        with np.errstate(all="ignore"):  # non-finite values end the descent as "stuck"
+        with np.errstate(all="ignore"):  # non-finite values end the descent as "stalled"
             fx = np.asarray(f(x), dtype=float)
         if fx.ndim != 0:
             raise ValueError(f"f must return a scalar, got an array of shape {fx.shape}")
@@ -163,17 +163,17 @@ def gradient_descent(
         if len(slopes) == max_iter:
             break
         if since_best >= patience:
-            status = "stuck"
+            status = "stalled"
             break
         s_i = slope(x)  # compute slope
         if not np.isfinite(s_i) or s_i == 0.0:
-            status = "stuck"
+            status = "stalled"
             break
         with np.errstate(all="ignore"):
             x_next = x + beta * (g - f_i) / s_i  # take step along Δx
         f_next = value(x_next) if np.isfinite(x_next) else float("nan")
         if not np.isfinite(f_next) or x_next == x:
-            status = "stuck"
+            status = "stalled"
             break
         x, f_i = x_next, f_next
         xs.append(x)

@@ -1,7 +1,10 @@
-"""Ready-made chains for examples, tests and benchmarks."""
+"""Ready-made chains for examples, tests and benchmarks, and goals they can reach."""
 
 from __future__ import annotations
 
+import numpy as np
+
+from ._validation import FloatArray, check_count
 from .chain import Chain, Hinge
 
 #: The Franka Emika Panda's published joint limits (radians), joints 1 to 7.
@@ -34,3 +37,20 @@ def panda(limits: bool = True) -> Chain:
     joints = [Hinge(offset=r, axis=a, limits=PANDA_LIMITS[i] if limits else None)
               for i, (r, a) in enumerate(spec)]
     return Chain(joints, tip=(0, 0, -0.107))
+
+
+def reachable_goals(chain: Chain, n: int, seed: int) -> FloatArray:
+    """n goals the chain can reach: goal = FK(Φ*) for seeded random poses Φ* within the
+    limits (see :meth:`Chain.sample_phi`), shape (n, N).
+
+    Examples
+    --------
+    >>> arm = panda()
+    >>> goals = reachable_goals(arm, 3, seed=0)
+    >>> goals.shape, bool(np.all(np.linalg.norm(goals - arm.base, axis=1) <= arm.reach))
+    ((3, 3), True)
+    """
+    if not isinstance(chain, Chain):
+        raise TypeError(f"chain must be a lecture_lib Chain, got {chain!r}")
+    rng = np.random.default_rng(check_count("seed", seed, minimum=0))
+    return chain.end_effector(chain.sample_phi(rng, check_count("n", n, minimum=1)))

@@ -1,7 +1,5 @@
 """Chains shared by the tests: the lecture's arm, a longer planar arm, a 7-joint spatial arm."""
 
-import numpy as np
-
 import lecture_lib as ll
 
 
@@ -16,9 +14,4 @@ CHAINS = {
     "spatial-7": seven_joint_arm,
 }
 
-
-def reachable_goals(chain, n, seed):
-    """goal = FK(phi*) for n seeded random poses phi* within the limits."""
-    rng = np.random.default_rng(seed)
-    phis = chain.sample_phi(rng, n)
-    return np.array([chain.end_effector(p) for p in phis])
+reachable_goals = ll.robots.reachable_goals

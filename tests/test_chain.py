@@ -154,3 +154,71 @@ def test_planar_closed_form_matches_the_generic_chain(rng):
         W = arm.world_matrices(phi)
         np.testing.assert_allclose(ll.transform_point(W[-1], arm.tip)[:2], arm.end_effector(phi),
                                    atol=1e-12)
+
+
+@settings(max_examples=100, deadline=None)
+@given(chains_and_poses())
+def test_kinematics_is_the_lecture_world_matrix_construction(case):
+    """r'ᵢ = W_parent·rᵢ (w = 1), a'ᵢ = W_parent·aᵢ (w = 0), e = W_M·tip, for one pose."""
+    chain, phi = case
+    W = chain.world_matrices(phi)
+    parents = np.concatenate([np.eye(4)[None], W[:-1]])
+    k = chain.kinematics(phi)
+    for i, joint in enumerate(chain.joints):
+        np.testing.assert_allclose(k.pivots[i], ll.transform_point(parents[i], joint.offset),
+                                   atol=1e-12)
+        np.testing.assert_allclose(k.axes[i], ll.transform_direction(parents[i], joint.axis),
+                                   atol=1e-12)
+    np.testing.assert_allclose(k.e, ll.transform_point(W[-1], chain.tip), atol=1e-12)
+
+
+@settings(max_examples=50, deadline=None)
+@given(chains_and_poses(), st.integers(1, 5))
+def test_batched_kinematics_agree_with_one_pose_at_a_time(case, B):
+    chain, phi = case
+    phis = phi + np.random.default_rng(B).normal(size=(B, chain.dof))
+    e, J = chain.fk_and_jacobian(phis)
+    assert e.shape == (B, 3) and J.shape == (B, 3, chain.dof)
+    for b in range(B):
+        e1, J1 = chain.fk_and_jacobian(phis[b])
+        np.testing.assert_allclose(e[b], e1, atol=1e-12)
+        np.testing.assert_allclose(J[b], J1, atol=1e-12)
+        np.testing.assert_allclose(chain.joint_positions(phis)[b], chain.joint_positions(phis[b]),
+                                   atol=1e-12)
+
+
+def test_planar_arm_batches_follow_its_closed_form():
+    arm = ll.planar_arm([1.0, 0.5, 0.25])
+    phis = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(6, 3))
+    theta = np.cumsum(phis, axis=1)
+    expected = np.stack([(arm.lengths * np.cos(theta)).sum(1),
+                         (arm.lengths * np.sin(theta)).sum(1)], axis=1)
+    np.testing.assert_allclose(arm.end_effector(phis), expected, atol=1e-12)
+    assert arm.jacobian(phis).shape == (6, 2, 3)
+    assert arm.joint_positions(phis).shape == (6, 4, 2)
+
+
+@pytest.mark.parametrize(("lengths", "inner", "outer"), [
+    ([1.0, 1.0], 0.0, 2.0), ([1.0, 0.5], 0.5, 1.5), ([3.0, 1.0, 1.0], 1.0, 5.0)])
+def test_shell_bounds_every_pose_and_is_attained(lengths, inner, outer):
+    arm = ll.planar_arm(lengths)
+    assert arm.shell == pytest.approx((inner, outer))
+    assert arm.reach == pytest.approx(outer)
+    phis = arm.sample_phi(np.random.default_rng(1), 2000)
+    dist = np.linalg.norm(arm.end_effector(phis), axis=1)
+    assert dist.min() >= inner - 1e-12 and dist.max() <= outer + 1e-12
+    folded = np.zeros(arm.dof)
+    folded[1:] = np.pi  # every link after the first folded back
+    assert np.linalg.norm(arm.end_effector(np.zeros(arm.dof))) == pytest.approx(outer)
+    if len(lengths) == 2:
+        assert np.linalg.norm(arm.end_effector(folded)) == pytest.approx(inner)
+
+
+def test_slider_chains_have_no_inner_shell_and_read_only_structure():
+    chain = ll.Chain([ll.Hinge(), ll.Slider(offset=(1, 0, 0), axis=(1, 0, 0), limits=(0, 0.5))],
+                     tip=(0.2, 0, 0))
+    assert chain.shell == (0.0, pytest.approx(1.7))
+    assert chain.is_hinge.tolist() == [True, False]
+    for arr in (chain.is_hinge, chain.lower, chain.upper, chain.segments, chain.tip):
+        with pytest.raises(ValueError):
+            arr[0] = 0

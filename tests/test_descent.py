@@ -37,7 +37,7 @@ def test_smaller_beta_takes_more_iterations():
 
 def test_zero_slope_is_stuck_not_a_division_by_zero():
     r = ll.gradient_descent(square, 0.0, goal=2.0, dfdx=lambda x: 2 * x)
-    assert r.status == "stuck" and not r.converged
+    assert r.status == "stalled" and not r.converged
     assert r.iterations == 0 and np.all(np.isfinite(r.xs))
 
 
@@ -45,14 +45,14 @@ def test_newton_two_cycle_is_stuck_by_patience():
     # f(x) = x^3 - 2x + 2 from x0 = 0 bounces 0, 1, 0, 1, ... forever
     r = ll.gradient_descent(lambda x: x**3 - 2 * x + 2, 0.0, dfdx=lambda x: 3 * x**2 - 2,
                             patience=6)
-    assert r.status == "stuck"
+    assert r.status == "stalled"
     assert r.iterations <= 8
     np.testing.assert_allclose(r.xs[:4], [0.0, 1.0, 0.0, 1.0])
 
 
 def test_no_root_ends_within_max_iter_and_never_worse_than_x0():
     r = ll.gradient_descent(lambda x: x**2 + 1, 3.0, goal=0.0, max_iter=50)
-    assert r.status in ("stuck", "max_iter")
+    assert r.status in ("stalled", "max_iter")
     assert r.iterations <= 50
     assert abs(r.x**2 + 1) <= abs(3.0**2 + 1)
     assert np.all(np.isfinite(r.xs)) and np.all(np.isfinite(r.fs))
@@ -66,7 +66,7 @@ def test_max_iter_is_respected():
 def test_overflowing_steps_are_stuck_not_inf():
     # the tangent of a steep exponential sends x to where f overflows
     r = ll.gradient_descent(np.exp, -800.0, goal=5.0)
-    assert r.status in ("stuck", "converged", "max_iter")
+    assert r.status in ("stalled", "converged", "max_iter")
     assert np.all(np.isfinite(r.fs))
 
 

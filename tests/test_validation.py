@@ -16,7 +16,8 @@ def square(x):
 @pytest.mark.parametrize(("call", "exc", "name"), [
     # shapes
     (lambda: ARM.end_effector([0.1, 0.2, 0.3]), ValueError, "phi"),
-    (lambda: ARM.jacobian([[0.1, 0.2]]), ValueError, "phi"),
+    (lambda: ARM.jacobian([[0.1, 0.2, 0.3]]), ValueError, "phi"),
+    (lambda: ARM.jacobian(np.zeros((1, 1, 2))), ValueError, "phi"),
     (lambda: CHAIN.world_matrices(0.3), ValueError, "phi"),
     (lambda: ll.solve_ik(ARM, [1.0, 1.0, 0.0]), ValueError, "goal"),
     (lambda: ll.solve_ik(ARM, [1.0, 1.0], phi0=[0.0]), ValueError, "phi0"),
@@ -69,7 +70,9 @@ def square(x):
     (lambda: ll.solve_ik(ARM, [1.0, 1.0], max_step=-1.0), ValueError, "max_step"),
     (lambda: ll.solve_ik("arm", [1.0, 1.0]), TypeError, "chain"),
     (lambda: ll.solve_ik(ARM, [1.0, 1.0], restarts=-1), ValueError, "restarts"),
-    (lambda: ll.solve_ik_batch(ARM, [[1.0, 1.0]], seed=1.5), ValueError, "seed"),
+    (lambda: ll.solve_ik_batch(ARM, [[1.0, 1.0]], seed=1.5), TypeError, "seed"),
+    (lambda: ll.solve_ik_batch(ARM, [[1.0, 1.0]], seed=-1), ValueError, "seed"),
+    (lambda: ll.solve_ik(ARM, [1.0, 1.0], restarts="2"), TypeError, "restarts"),
     (lambda: ll.solve_ik(ARM, [1.0, 1.0], patience=0), ValueError, "patience"),
     (lambda: ll.solve_ik(ARM, "far away"), TypeError, "goal"),
     (lambda: ll.derivative("x**2", 1.0), TypeError, "f"),

@@ -1,0 +1,160 @@
+"""What the solvers return: one :class:`IKResult` per goal, with its whole history."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import overload
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._format import format_array
+from .._validation import FloatArray
+from .stopping import STATUSES
+
+
+@dataclass(frozen=True, repr=False)
+class IKResult:
+    """What :func:`solve_ik` found, with its whole history.
+
+    Attributes
+    ----------
+    phi : ndarray, shape (M,)
+        The best pose found (smallest error); never worse than ``phi0``; within the limits.
+    converged : bool
+        ``error <= tol``.
+    status : {"converged", "max_iter", "unreachable", "singular", "stalled"}
+        ``unreachable``: the goal lies beyond what the chain can reach (outside the shell
+        between its smallest and largest reach) and the descent stopped making progress;
+        ``phi`` is the closest pose found. ``singular``: "inverse" met a singular J.
+        ``stalled``: no progress (a local minimum, a singular pose or a joint limit) although
+        the goal may be reachable; try another ``phi0`` or ``restarts``.
+    iterations : int
+        Steps taken, ``len(phis) - 1``.
+    error : float
+        ``||goal - e(phi)||``.
+    phis : ndarray, shape (iterations + 1, M)
+        Every pose, ``phis[0]`` being ``phi0``.
+    errors : ndarray, shape (iterations + 1,)
+        ``errors[k] = ||goal - e(phis[k])||``.
+    e : ndarray, shape (N,)
+        The end effector at ``phi``.
+    goal : ndarray, shape (N,)
+    method : str
+    restarts : int
+        How many random restarts were used (``restarts=`` option); each restart's jump to
+        its new start pose is one entry in ``phis``.
+    """
+
+    phi: FloatArray
+    converged: bool
+    status: str
+    iterations: int
+    error: float
+    phis: FloatArray
+    errors: FloatArray
+    e: FloatArray
+    goal: FloatArray
+    method: str
+    restarts: int = 0
+
+    def __repr__(self) -> str:
+        again = f", restarts={self.restarts}" if self.restarts else ""
+        return (
+            f"IKResult(method={self.method!r}, status={self.status!r}, "
+            f"iterations={self.iterations}, error={self.error:.2e}{again},\n"
+            f"         phi={format_array(self.phi)})"
+        )
+
+
+@dataclass
+class Attempt:
+    """One batched descent's history: the goals it ran (``rows``), every pose and error
+    (K, b, M) and (K, b), and how many steps each goal took (b,)."""
+
+    rows: NDArray[np.intp]
+    phis: FloatArray
+    errors: FloatArray
+    steps: NDArray[np.int_]
+
+
+class IKBatchResult(Sequence[IKResult]):
+    """Results of :func:`solve_ik_batch`: a sequence of :class:`IKResult`, one per goal.
+
+    The per-goal fields are also arrays over the batch: ``phi`` (B, M), ``e`` (B, N),
+    ``goals`` (B, N), and ``error``, ``iterations``, ``converged``, ``status`` and
+    ``restarts``, each (B,).
+    """
+
+    def __init__(self, *, phi: FloatArray, status: NDArray[np.int_], iterations: NDArray[np.int_],
+                 error: FloatArray, e: FloatArray, goals: FloatArray, method: str,
+                 attempt: Attempt):
+        self.phi, self.error, self.e, self.goals, self.method = phi, error, e, goals, method
+        self.iterations = iterations
+        self._codes = status
+        self.restarts = np.zeros(len(phi), dtype=int)
+        self._attempts = [attempt]
+
+    @property
+    def status(self) -> NDArray[np.str_]:
+        """Each goal's status, (B,)."""
+        return np.array(STATUSES)[self._codes]
+
+    @property
+    def converged(self) -> NDArray[np.bool_]:
+        """Each goal's ``error <= tol``, (B,)."""
+        return self._codes == STATUSES.index("converged")
+
+    def __len__(self) -> int:
+        return int(self.phi.shape[0])
+
+    def __iter__(self) -> Iterator[IKResult]:
+        return (self[b] for b in range(len(self)))
+
+    def _history(self, b: int) -> tuple[FloatArray, FloatArray]:
+        phis, errors = [], []
+        for a in self._attempts:
+            j = int(np.searchsorted(a.rows, b))
+            if j < a.rows.size and a.rows[j] == b:
+                phis.append(a.phis[: a.steps[j] + 1, j])
+                errors.append(a.errors[: a.steps[j] + 1, j])
+        return np.concatenate(phis), np.concatenate(errors)
+
+    @overload
+    def __getitem__(self, index: int) -> IKResult: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[IKResult]: ...
+
+    def __getitem__(self, index: int | slice) -> IKResult | list[IKResult]:
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        b = range(len(self))[index]
+        phis, errors = self._history(b)
+        return IKResult(
+            phi=self.phi[b].copy(), converged=bool(self.converged[b]),
+            status=str(self.status[b]), iterations=int(self.iterations[b]),
+            error=float(self.error[b]), phis=phis, errors=errors, e=self.e[b].copy(),
+            goal=self.goals[b].copy(), method=self.method, restarts=int(self.restarts[b]))
+
+    def merge_restart(self, rows: NDArray[np.intp], attempt: IKBatchResult, k: int) -> None:
+        """Fold restart ``k`` of the goals ``rows`` in: the better pose wins; the jump to
+        the new start counts as a step; histories are joined."""
+        self.restarts[rows] = k
+        self.iterations[rows] += attempt.iterations + 1
+        take = attempt.error <= self.error[rows]
+        won = rows[take]
+        self.phi[won], self.e[won] = attempt.phi[take], attempt.e[take]
+        self.error[won], self._codes[won] = attempt.error[take], attempt._codes[take]
+        history = attempt._attempts[0]
+        self._attempts.append(Attempt(rows, history.phis, history.errors, history.steps))
+
+    @property
+    def success_rate(self) -> float:
+        """Fraction of goals that converged."""
+        return float(np.mean(self.converged))
+
+    def __repr__(self) -> str:
+        status = self.status
+        counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
+        return f"IKBatchResult(method={self.method!r}, goals={len(self)}, status={counts})"

@@ -1,0 +1,117 @@
+"""The solver's options, checked once at the public boundary, and its start poses."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import (
+    FloatArray,
+    as_array,
+    as_float,
+    check_beta,
+    check_choice,
+    check_count,
+    check_tol,
+)
+from ..chain import Chain
+from .steps import STEPS, StepRule, adaptive_damping
+
+METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Everything :func:`solve_ik` was asked for, validated, with the chain's defaults."""
+
+    method: str
+    beta: float
+    tol: float
+    max_iter: int
+    damping: float | None
+    lam0: float
+    max_step: float
+    patience: int
+    restarts: int
+    seed: int
+
+    @property
+    def step(self) -> StepRule:
+        """The method's step rule (not for "ccd", which sweeps the joints instead)."""
+        return STEPS[self.method]
+
+    def damping_for(self, de: FloatArray) -> FloatArray | float:
+        """λ: fixed when ``damping`` was given, else adaptive (see :func:`adaptive_damping`)."""
+        return self.damping if self.damping is not None else adaptive_damping(de, self.lam0)
+
+
+def length_scale(chain: Chain) -> float:
+    """A length for the chain's defaults: its reach, or 1 when that is unbounded."""
+    return chain.reach if np.isfinite(chain.reach) and chain.reach > 0 else 1.0
+
+
+def settings(chain: object, method: object, beta: object, tol: object, max_iter: object,
+             damping: object, max_step: object, patience: object, restarts: object,
+             seed: object) -> Settings:
+    """Check every option, naming the one that is wrong; fill in the chain's defaults."""
+    if not isinstance(chain, Chain):
+        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm), got {chain!r}")
+    method = check_choice("method", method, METHODS)
+    if method == "inverse" and chain.e_size != chain.dof:
+        raise ValueError(
+            f"method='inverse' needs a square Jacobian, but this chain's J is "
+            f"{chain.e_size}x{chain.dof} (N = {chain.e_size} end-effector DOFs, M = {chain.dof} "
+            f"joints): use method='pinv' or method='dls'"
+        )
+    scale = length_scale(chain)
+    return Settings(
+        method=method, beta=check_beta(beta), tol=check_tol(tol),
+        max_iter=check_count("max_iter", max_iter, minimum=1),
+        damping=None if damping is None else as_float("damping", damping, positive=True),
+        lam0=1e-3 * scale,
+        max_step=0.25 * scale if max_step is None else as_float("max_step", max_step,
+                                                                 positive=True),
+        patience=check_count("patience", patience, minimum=1),
+        restarts=check_count("restarts", restarts, minimum=0),
+        seed=check_count("seed", seed, minimum=0),
+    )
+
+
+def default_phi0(chain: Chain) -> FloatArray:
+    """The start pose when none is given: zeros, except where 0 is outside a joint's limits,
+    which then starts in the middle of its range (or at its one finite limit)."""
+    lo, hi = chain.lower, chain.upper
+    both = np.isfinite(lo) & np.isfinite(hi)
+    mid = np.where(both, 0.5 * (np.where(both, lo, 0) + np.where(both, hi, 0)),
+                   np.clip(0.0, lo, hi))
+    return np.where((lo <= 0.0) & (hi >= 0.0), 0.0, mid)
+
+
+def start_poses(chain: Chain, phi0: object, B: int | None) -> FloatArray:
+    """phi0 checked against the limits: (M,) for one goal (``B`` None), else (B, M)."""
+    if phi0 is None:
+        phi = default_phi0(chain)
+    elif B is not None and np.ndim(phi0) == 2:  # type: ignore[arg-type]
+        phi = as_array("phi0", phi0, (B, chain.dof))
+    else:
+        phi = chain.check_phi(phi0, "phi0")  # type: ignore[arg-type]
+    outside = (phi < chain.lower) | (phi > chain.upper)
+    if np.any(outside):
+        where = np.argwhere(outside)[0]
+        i, value = where[-1], phi[tuple(where)]
+        raise ValueError(
+            f"phi0 must lie within the joint limits: phi0[{i}] = {value:.6g} is outside "
+            f"[{chain.lower[i]:.6g}, {chain.upper[i]:.6g}]"
+        )
+    if B is None or phi.ndim == 2:
+        return phi
+    return np.tile(phi, (B, 1))
+
+
+def restart_pose(chain: Chain, seed: int, k: int, goal: FloatArray,
+                 phi0: FloatArray) -> FloatArray:
+    """The k-th random restart for one goal: seeded by (seed, k, goal, phi0) alone, so a goal
+    gets the same restarts whether it is solved alone or in a batch."""
+    words = np.frombuffer(np.concatenate([goal, phi0]).tobytes(), dtype=np.uint32)
+    return chain.sample_phi(np.random.default_rng([seed, k, *words.tolist()]))

@@ -1,0 +1,169 @@
+"""The step rules: how ΔΦ comes from J and Δe, one small function per method.
+
+Each rule takes one Jacobian J (N, M) with Δe (N,), or a batch of B goals at once, J (B, N, M)
+with Δe (B, N), and returns ΔΦ of shape (M,) or (B, M). ``damping`` is λ: a number, or one
+per goal (B,).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeAlias
+
+import numpy as np
+
+from .._validation import FloatArray
+from ..chain import Chain
+
+#: A square J whose condition number exceeds this is treated as singular by "inverse".
+SINGULAR_COND = 1e10
+TINY = 1e-300
+
+StepRule: TypeAlias = Callable[[FloatArray, FloatArray, "FloatArray | float"], FloatArray]
+
+
+def _T(J: FloatArray) -> FloatArray:
+    """Jᵀ, for one J or a batch."""
+    return np.swapaxes(J, -1, -2)
+
+
+def _times(A: FloatArray, x: FloatArray) -> FloatArray:
+    """A x, for one matrix and vector or a batch of them."""
+    return (A @ x[..., None])[..., 0]
+
+
+def _dot(u: FloatArray, v: FloatArray) -> FloatArray:
+    """⟨u, v⟩ along the last axis."""
+    return np.einsum("...n,...n->...", u, v)
+
+
+def norms(v: FloatArray) -> FloatArray:
+    """|v| along the last axis: a number for one vector, (B,) for a batch."""
+    return np.sqrt(_dot(v, v))
+
+
+def step_inverse(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
+    """ΔΦ = J⁻¹ Δe, the lecture's step (square J only).
+
+    Examples
+    --------
+    >>> J = np.array([[0.0, -1.0], [2.0, 1.0]])
+    >>> step_inverse(J, np.array([1.0, 0.0]))
+    array([ 0.5, -1. ])
+    """
+    return np.linalg.solve(J, de[..., None])[..., 0]
+
+
+def step_transpose(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
+    """ΔΦ = α Jᵀ Δe: gradient descent on ½‖g − e(Φ)‖², whose gradient is −Jᵀ(g − e).
+
+    α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖² makes J ΔΦ (the predicted change of e) the point of the
+    line through α J Jᵀ Δe closest to Δe (Buss 2004).
+    """
+    dphi = _times(_T(J), de)
+    jjt_de = _times(J, dphi)
+    num, den = _dot(de, jjt_de), _dot(jjt_de, jjt_de)
+    alpha = np.divide(num, den, out=np.zeros_like(num), where=den > TINY)
+    return alpha[..., None] * dphi
+
+
+def step_pinv(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
+    """ΔΦ = J⁺ Δe, the Moore-Penrose pseudo-inverse (least squares, least norm).
+
+    J⁺ = Σ (1/σᵢ) vᵢ uᵢᵀ over the singular values σᵢ > 10⁻¹⁰ σ_max: directions with
+    σᵢ = 0 are dropped, so J⁺ exists at a singular pose, but a small σᵢ makes a large step.
+    """
+    return _times(np.linalg.pinv(J, rcond=1e-10), de)
+
+
+def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> FloatArray:
+    """ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe, damped least squares (λ = ``damping``).
+
+    Along each singular direction the step is σ/(σ² + λ²) times Δe's component, never more
+    than 1/(2λ): DLS is Levenberg-Marquardt for ½‖g − e(Φ)‖².
+
+    Examples
+    --------
+    >>> J = np.array([[0.0, -1.0], [2.0, 1.0]])
+    >>> bool(np.allclose(step_dls(J, np.array([1.0, 0.0]), 1e-9), [0.5, -1.0]))
+    True
+    """
+    lam2 = np.asarray(damping, dtype=float) ** 2
+    A = J @ _T(J)
+    A += lam2[..., None, None] * np.eye(J.shape[-2])
+    return _times(_T(J), np.linalg.solve(A, de[..., None])[..., 0])
+
+
+STEPS: dict[str, StepRule] = {
+    "inverse": step_inverse, "transpose": step_transpose, "pinv": step_pinv, "dls": step_dls}
+
+
+def clamp_step(de: FloatArray, max_step: float) -> FloatArray:
+    """Δe shortened to at most ``max_step`` (Buss 2004), so a far goal is approached in
+    steps the linear model can trust; for one Δe (N,) or a batch (B, N)."""
+    length = norms(de)
+    return de * np.minimum(1.0, max_step / np.maximum(length, TINY))[..., None]
+
+
+def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray:
+    """Sugihara's λ = √(½‖Δe‖² + λ₀²): strong damping far from the goal and near singular
+    poses, fading to λ₀ as Δe shrinks, so the last steps are (almost) Gauss-Newton steps.
+
+    DLS never steps further than ‖ΔΦ‖ ≤ ‖Δe‖/(2λ), and this λ ≥ ‖Δe‖/√2, so a hinge chain
+    turns by at most 1/√2 ≈ 0.71 rad in one step, however singular J is.
+    """
+    return np.sqrt(0.5 * _dot(de, de) + lam0 * lam0)
+
+
+def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
+                  upper: FloatArray) -> FloatArray:
+    """Joints at a limit that ΔΦ pushes further out: (M,) or (B, M) booleans."""
+    return ((phi <= lower) & (dphi < 0)) | ((phi >= upper) & (dphi > 0))
+
+
+def step_within_limits(step: StepRule, J: FloatArray, de: FloatArray,
+                       damping: FloatArray | float, phi: FloatArray, chain: Chain) -> FloatArray:
+    """ΔΦ from ``step``; a joint pinned at its limit leaves J (its column is zeroed) and the
+    step is taken again, so the other joints do its share of Δe."""
+    dphi = step(J, de, damping)
+    if not chain.has_limits:
+        return dphi
+    pinned = pinned_joints(phi, dphi, chain.lower, chain.upper)
+    if J.ndim == 2:
+        if pinned.any():
+            dphi = step(np.where(pinned, 0.0, J), de, damping)
+        return dphi
+    rows = np.flatnonzero(pinned.any(axis=1))
+    if rows.size:
+        lam = np.asarray(damping)[rows] if np.ndim(damping) else damping
+        Jm = np.where(pinned[rows][:, None, :], 0.0, J[rows])
+        dphi[rows] = step(Jm, de[rows], lam)
+    return dphi
+
+
+def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> FloatArray:
+    """One sweep of cyclic coordinate descent (Welman 1993), from the last joint to the base.
+
+    Each hinge turns about its world axis a'ᵢ by the angle that swings (e − r'ᵢ) onto
+    (g − r'ᵢ) in the plane normal to a'ᵢ; each slider moves by a'ᵢ · (g − e). Each move is
+    scaled by β and clamped to the joint's limits before the next joint looks. A hinge whose
+    axis line passes through e (or g) has no angle to turn by, and stays. ``phi`` is one
+    pose (M,) with ``goal`` (N,), or a batch (B, M) with goals (B, N).
+    """
+    tiny = (1e-9 * max(float(chain.segments.sum()), 1e-300)) ** 2
+    phi = phi.copy()
+    g = np.zeros((*goal.shape[:-1], 3))
+    g[..., : goal.shape[-1]] = goal
+    for i in reversed(range(chain.dof)):
+        pivots, axes, e = chain.kinematics(phi)
+        a = axes[..., i, :]
+        if chain.is_hinge[i]:
+            u, v = e - pivots[..., i, :], g - pivots[..., i, :]
+            u = u - _dot(u, a)[..., None] * a  # project into the plane ⟂ a'
+            v = v - _dot(v, a)[..., None] * a
+            turnable = (_dot(u, u) > tiny) & (_dot(v, v) > tiny)
+            dphi = np.where(turnable, np.arctan2(_dot(a, np.cross(u, v)), _dot(u, v)), 0.0)
+        else:
+            dphi = _dot(a, g - e)
+        phi[..., i] = np.clip(phi[..., i] + beta * dphi, chain.lower[i], chain.upper[i])
+    return phi

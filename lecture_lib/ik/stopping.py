@@ -1,0 +1,63 @@
+"""When the loop stops: the lecture's "while (e is too far from g)", and the ways to be stuck.
+
+Each rule works on one goal (numbers, Φ (M,), J (N, M)) or a batch of B goals ((B,) arrays,
+Φ (B, M), J (B, N, M)) and gives a status code per goal, ``GO_ON`` to keep iterating.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import FloatArray
+from ..chain import Chain
+from .steps import SINGULAR_COND, norms, pinned_joints
+
+STATUSES = ("converged", "max_iter", "unreachable", "singular", "stalled")
+CONVERGED, MAX_ITER, UNREACHABLE, SINGULAR, STALLED = range(len(STATUSES))
+GO_ON = -1
+
+#: A new best error must beat the old one by more than this fraction (round-off).
+IMPROVEMENT = 1e-12
+
+
+def beyond_reach(chain: Chain, goal: FloatArray, tol: float) -> tuple[FloatArray, FloatArray]:
+    """Whether no pose can reach ``goal`` (it lies outside the chain's shell), and the
+    smallest error any pose can have then (plus ``tol``): a number or (B,) per goal."""
+    inner, outer = chain.shell
+    dist = norms(goal - chain.base[: chain.e_size])
+    beyond = (dist > outer + tol) | (dist < inner - tol)
+    floor = np.maximum(dist - outer, inner - dist) + tol
+    return beyond, floor
+
+
+def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.bool_]:
+    """Whether ``error`` is a new best (smaller than ``best`` by more than round-off)."""
+    return np.asarray(error < best * (1.0 - IMPROVEMENT))
+
+
+def stop_code(chain: Chain, method: str, error: FloatArray | float, r: FloatArray,
+              J: FloatArray, phi: FloatArray, since: FloatArray | int, beyond: FloatArray,
+              floor: FloatArray, *, tol: float, patience: int, last: bool) -> NDArray[np.int_]:
+    """The status each goal stops with now, or ``GO_ON``.
+
+    - ``converged``: ‖g − e‖ <= tol;
+    - ``stalled`` / ``unreachable`` (beyond the shell): Φ is stationary (Jᵀ(g − e) ≈ 0,
+      counting a joint pinned at a limit as still), or ``patience`` steps brought no new
+      best, or an unreachable goal is as close as the shell allows;
+    - ``singular``: "inverse" met cond(J) > 10¹⁰;
+    - ``max_iter``: ``last`` is set and nothing else applies.
+    """
+    grad = (np.swapaxes(J, -1, -2) @ r[..., None])[..., 0]  # Jᵀ(g − e) = −∇ ½‖g − e‖²
+    if chain.has_limits:
+        grad = np.where(pinned_joints(phi, grad, chain.lower, chain.upper), 0.0, grad)
+    scale = np.einsum("...nm,...nm->...", J, J) * np.square(error)
+    stationary = np.einsum("...m,...m->...", grad, grad) <= 1e-24 * scale
+    stuck = stationary | (since >= patience) | (beyond & (error <= floor))
+    code = np.where(error <= tol, CONVERGED,
+                    np.where(stuck, np.where(beyond, UNREACHABLE, STALLED), GO_ON))
+    if method == "inverse":
+        code = np.where((code == GO_ON) & ~(np.linalg.cond(J) < SINGULAR_COND), SINGULAR, code)
+    if last:
+        code = np.where(code == GO_ON, MAX_ITER, code)
+    return code
