@@ -29,7 +29,6 @@ from .derivatives import numerical_jacobian as _numerical_jacobian
 from .transforms import skew
 
 _EYE3 = np.eye(3)
-_NEXT, _PREV = [1, 2, 0], [2, 0, 1]  # a x d = a[NEXT] d[PREV] - a[PREV] d[NEXT]
 
 
 def _frozen(arr: NDArray[np.generic]) -> NDArray[np.generic]:
@@ -217,6 +216,10 @@ class Chain:
     def check_phi(self, phi: ArrayLike, name: str = "phi", *, batch: bool = False) -> FloatArray:
         """``phi`` as a finite float array of shape (M,) (or (B, M) with ``batch=True``),
         or a ValueError naming ``name``."""
+        if (type(phi) is np.ndarray and phi.dtype == np.float64  # the solver's own poses
+                and phi.shape[-1:] == (self.dof,) and (phi.ndim == 1 or batch and phi.ndim == 2)
+                and np.isfinite(phi).all()):
+            return phi
         if batch and np.ndim(phi) == 2:
             return as_array(name, phi, (None, self.dof))
         return as_vector(name, phi, self.dof)
@@ -334,11 +337,12 @@ class Chain:
 
     def _columns(self, k: Kinematics) -> FloatArray:
         """(..., 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
-        a, d = k.axes, k.e[..., None, :] - k.pivots
-        J = a[..., _NEXT] * d[..., _PREV]
-        J -= a[..., _PREV] * d[..., _NEXT]
+        d = k.e[..., None, :] - k.pivots
+        a2, d2 = np.concatenate([k.axes, k.axes], -1), np.concatenate([d, d], -1)
+        J = a2[..., 1:4] * d2[..., 2:5]  # a x d, each component from the next two
+        J -= a2[..., 2:5] * d2[..., 1:4]
         if self._has_slider:
-            J[..., ~self._is_hinge, :] = a[..., ~self._is_hinge, :]
+            J[..., ~self._is_hinge, :] = k.axes[..., ~self._is_hinge, :]
         return np.swapaxes(J, -1, -2)
 
     # --- public -----------------------------------------------------------------------------
@@ -451,11 +455,20 @@ class PlanarArm(Chain):
         link i points along the sum of the angles before it,
         e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
         theta = np.cumsum(phi, axis=-1)
-        ends = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
-        np.cumsum(self._lengths * np.cos(theta), axis=-1, out=ends[..., 1:, 0])
-        np.cumsum(self._lengths * np.sin(theta), axis=-1, out=ends[..., 1:, 1])
-        axes = np.broadcast_to(self._up, (*phi.shape, 3))
+        links = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
+        links[..., 1:, 0] = self._lengths * np.cos(theta)
+        links[..., 1:, 1] = self._lengths * np.sin(theta)
+        ends = np.cumsum(links, axis=-2)
+        axes = self._up if phi.ndim == 1 else np.broadcast_to(self._up, (*phi.shape, 3))
         return Kinematics(ends[..., :-1, :], axes, ends[..., -1, :])
+
+    def _columns(self, k: Kinematics) -> FloatArray:
+        """(..., 2, M): a'ᵢ = z, so a'ᵢ × (e − r'ᵢ) = (−(e_y − r'_y), e_x − r'_x)."""
+        d = k.e[..., None, :2] - k.pivots[..., :2]
+        J = np.empty((*d.shape[:-2], 2, d.shape[-2]))
+        np.negative(d[..., 1], out=J[..., 0, :])
+        J[..., 1, :] = d[..., 0]
+        return J
 
 
 def planar_arm(lengths: ArrayLike, limits: object = None) -> PlanarArm:

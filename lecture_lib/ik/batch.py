@@ -15,7 +15,7 @@ from ..chain import Chain
 from .results import Attempt, IKBatchResult
 from .settings import Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
-from .stopping import GO_ON, MAX_ITER, STALLED, beyond_reach, improved, stop_code
+from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, beyond_reach, improved, stop_code
 
 
 def descend_batch(chain: Chain, goals: FloatArray, phi0s: FloatArray,
@@ -77,7 +77,7 @@ def with_restarts_batch(chain: Chain, goals: FloatArray, phi0s: FloatArray,
     ran out of iterations; goal b gets the restarts it would get alone."""
     result = descend_batch(chain, goals, phi0s, s)
     for k in range(1, s.restarts + 1):
-        again = np.flatnonzero(np.isin(result._codes, (STALLED, MAX_ITER)))
+        again = np.flatnonzero(np.isin(result.status, (STATUSES[STALLED], STATUSES[MAX_ITER])))
         if again.size == 0:
             break
         starts = np.array([restart_pose(chain, s.seed, k, goals[b], phi0s[b]) for b in again])

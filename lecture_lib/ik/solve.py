@@ -20,7 +20,16 @@ from ..chain import Chain
 from .results import IKResult
 from .settings import Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
-from .stopping import CONVERGED, GO_ON, MAX_ITER, STALLED, STATUSES, beyond_reach, improved, stop_code
+from .stopping import (
+    CONVERGED,
+    GO_ON,
+    MAX_ITER,
+    STALLED,
+    STATUSES,
+    beyond_reach,
+    improved,
+    stop_code,
+)
 
 
 def descend(chain: Chain, goal: FloatArray, phi: FloatArray, s: Settings) -> IKResult:

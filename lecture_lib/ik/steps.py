@@ -22,24 +22,30 @@ TINY = 1e-300
 StepRule: TypeAlias = Callable[[FloatArray, FloatArray, "FloatArray | float"], FloatArray]
 
 
-def _T(J: FloatArray) -> FloatArray:
+# --- linear algebra for one J (N, M) or a batch (B, N, M) alike -----------------------------
+def transposed(J: FloatArray) -> FloatArray:
     """Jᵀ, for one J or a batch."""
     return np.swapaxes(J, -1, -2)
 
 
-def _times(A: FloatArray, x: FloatArray) -> FloatArray:
+def matvec(A: FloatArray, x: FloatArray) -> FloatArray:
     """A x, for one matrix and vector or a batch of them."""
-    return (A @ x[..., None])[..., 0]
+    return A @ x if A.ndim == 2 else (A @ x[..., None])[..., 0]  # type: ignore[no-any-return]
 
 
-def _dot(u: FloatArray, v: FloatArray) -> FloatArray:
+def dot(u: FloatArray, v: FloatArray) -> FloatArray:
     """⟨u, v⟩ along the last axis."""
-    return np.einsum("...n,...n->...", u, v)
+    return u @ v if u.ndim == 1 else np.einsum("...n,...n->...", u, v)  # type: ignore[no-any-return]
+
+
+def sum_of_squares(A: FloatArray) -> FloatArray:
+    """‖A‖²_F of one matrix, or of each matrix in a batch."""
+    return np.vdot(A, A) if A.ndim == 2 else np.einsum("...nm,...nm->...", A, A)  # type: ignore[no-any-return]
 
 
 def norms(v: FloatArray) -> FloatArray:
     """|v| along the last axis: a number for one vector, (B,) for a batch."""
-    return np.sqrt(_dot(v, v))
+    return np.sqrt(dot(v, v))
 
 
 def step_inverse(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
@@ -60,9 +66,9 @@ def step_transpose(J: FloatArray, de: FloatArray, damping: FloatArray | float = 
     α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖² makes J ΔΦ (the predicted change of e) the point of the
     line through α J Jᵀ Δe closest to Δe (Buss 2004).
     """
-    dphi = _times(_T(J), de)
-    jjt_de = _times(J, dphi)
-    num, den = _dot(de, jjt_de), _dot(jjt_de, jjt_de)
+    dphi = matvec(transposed(J), de)
+    jjt_de = matvec(J, dphi)
+    num, den = dot(de, jjt_de), dot(jjt_de, jjt_de)
     alpha = np.divide(num, den, out=np.zeros_like(num), where=den > TINY)
     return alpha[..., None] * dphi
 
@@ -73,7 +79,7 @@ def step_pinv(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) 
     J⁺ = Σ (1/σᵢ) vᵢ uᵢᵀ over the singular values σᵢ > 10⁻¹⁰ σ_max: directions with
     σᵢ = 0 are dropped, so J⁺ exists at a singular pose, but a small σᵢ makes a large step.
     """
-    return _times(np.linalg.pinv(J, rcond=1e-10), de)
+    return matvec(np.linalg.pinv(J, rcond=1e-10), de)
 
 
 def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> FloatArray:
@@ -88,10 +94,13 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     >>> bool(np.allclose(step_dls(J, np.array([1.0, 0.0]), 1e-9), [0.5, -1.0]))
     True
     """
-    lam2 = np.asarray(damping, dtype=float) ** 2
-    A = J @ _T(J)
-    A += lam2[..., None, None] * np.eye(J.shape[-2])
-    return _times(_T(J), np.linalg.solve(A, de[..., None])[..., 0])
+    lam2 = np.square(damping)
+    A = J @ transposed(J)
+    if A.ndim == 2:
+        A.flat[:: A.shape[0] + 1] += lam2  # J Jᵀ + λ² I
+        return transposed(J) @ np.linalg.solve(A, de)  # type: ignore[no-any-return]
+    A += lam2[..., None, None] * np.eye(A.shape[-1])
+    return matvec(transposed(J), np.linalg.solve(A, de[..., None])[..., 0])
 
 
 STEPS: dict[str, StepRule] = {
@@ -102,6 +111,8 @@ def clamp_step(de: FloatArray, max_step: float) -> FloatArray:
     """Δe shortened to at most ``max_step`` (Buss 2004), so a far goal is approached in
     steps the linear model can trust; for one Δe (N,) or a batch (B, N)."""
     length = norms(de)
+    if de.ndim == 1:
+        return de * (max_step / length) if length > max_step else de
     return de * np.minimum(1.0, max_step / np.maximum(length, TINY))[..., None]
 
 
@@ -112,7 +123,7 @@ def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray:
     DLS never steps further than ‖ΔΦ‖ ≤ ‖Δe‖/(2λ), and this λ ≥ ‖Δe‖/√2, so a hinge chain
     turns by at most 1/√2 ≈ 0.71 rad in one step, however singular J is.
     """
-    return np.sqrt(0.5 * _dot(de, de) + lam0 * lam0)
+    return np.sqrt(0.5 * dot(de, de) + lam0 * lam0)
 
 
 def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
@@ -159,11 +170,11 @@ def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> F
         a = axes[..., i, :]
         if chain.is_hinge[i]:
             u, v = e - pivots[..., i, :], g - pivots[..., i, :]
-            u = u - _dot(u, a)[..., None] * a  # project into the plane ⟂ a'
-            v = v - _dot(v, a)[..., None] * a
-            turnable = (_dot(u, u) > tiny) & (_dot(v, v) > tiny)
-            dphi = np.where(turnable, np.arctan2(_dot(a, np.cross(u, v)), _dot(u, v)), 0.0)
+            u = u - dot(u, a)[..., None] * a  # project into the plane ⟂ a'
+            v = v - dot(v, a)[..., None] * a
+            turnable = (dot(u, u) > tiny) & (dot(v, v) > tiny)
+            dphi = np.where(turnable, np.arctan2(dot(a, np.cross(u, v)), dot(u, v)), 0.0)
         else:
-            dphi = _dot(a, g - e)
+            dphi = dot(a, g - e)
         phi[..., i] = np.clip(phi[..., i] + beta * dphi, chain.lower[i], chain.upper[i])
     return phi

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from .._validation import FloatArray
 from ..chain import Chain
-from .steps import SINGULAR_COND, norms, pinned_joints
+from .steps import SINGULAR_COND, dot, matvec, norms, pinned_joints, sum_of_squares, transposed
 
 STATUSES = ("converged", "max_iter", "unreachable", "singular", "stalled")
 CONVERGED, MAX_ITER, UNREACHABLE, SINGULAR, STALLED = range(len(STATUSES))
@@ -48,11 +48,10 @@ def stop_code(chain: Chain, method: str, error: FloatArray | float, r: FloatArra
     - ``singular``: "inverse" met cond(J) > 10¹⁰;
     - ``max_iter``: ``last`` is set and nothing else applies.
     """
-    grad = (np.swapaxes(J, -1, -2) @ r[..., None])[..., 0]  # Jᵀ(g − e) = −∇ ½‖g − e‖²
+    grad = matvec(transposed(J), r)  # Jᵀ(g − e) = −∇ ½‖g − e‖²
     if chain.has_limits:
         grad = np.where(pinned_joints(phi, grad, chain.lower, chain.upper), 0.0, grad)
-    scale = np.einsum("...nm,...nm->...", J, J) * np.square(error)
-    stationary = np.einsum("...m,...m->...", grad, grad) <= 1e-24 * scale
+    stationary = dot(grad, grad) <= 1e-24 * sum_of_squares(J) * np.square(error)
     stuck = stationary | (since >= patience) | (beyond & (error <= floor))
     code = np.where(error <= tol, CONVERGED,
                     np.where(stuck, np.where(beyond, UNREACHABLE, STALLED), GO_ON))
