@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numbers
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any, TypeAlias, TypeVar
 
 import numpy as np
@@ -14,7 +14,8 @@ T = TypeVar("T")
 
 
 def _reject_complex(name: str, value: object) -> None:
-    if isinstance(value, complex) or np.iscomplexobj(value):
+    if isinstance(value, complex) or (isinstance(value, (np.ndarray, np.generic))
+                                      and np.iscomplexobj(value)):
         raise TypeError(f"{name} must be real, got a complex value: {value!r}")
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple, TypeAlias
+from typing import Any, NamedTuple, TypeAlias, TypeVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,7 +31,10 @@ from .transforms import skew
 _EYE3 = np.eye(3)
 
 
-def _frozen(arr: NDArray[np.generic]) -> NDArray[np.generic]:
+_A = TypeVar("_A", bound="NDArray[Any]")
+
+
+def _frozen(arr: _A) -> _A:
     arr.setflags(write=False)
     return arr
 
@@ -140,22 +143,23 @@ class Chain:
             if not isinstance(joint, (Hinge, Slider)):
                 raise TypeError(f"joints[{i}] must be a Hinge or a Slider, got {joint!r}")
         self.joints: tuple[Joint, ...] = joints
-        self.tip = _frozen(as_vector("tip", tip, 3))
-        self._offsets = np.array([j.offset for j in joints])
-        self._axes = np.array([j.axis for j in joints])
-        self._is_hinge = _frozen(np.array([isinstance(j, Hinge) for j in joints]))
+        self.tip: FloatArray = _frozen(as_vector("tip", tip, 3))
+        self._offsets: FloatArray = np.array([j.offset for j in joints], dtype=float)
+        self._axes: FloatArray = np.array([j.axis for j in joints], dtype=float)
+        self._is_hinge: NDArray[np.bool_] = _frozen(
+            np.array([isinstance(j, Hinge) for j in joints], dtype=bool))
         # Rodrigues' K and K² per joint; zero for a slider, so its rotation is I
         K = np.array([skew(a) if isinstance(j, Hinge) else np.zeros((3, 3))
                       for j, a in zip(joints, self._axes, strict=True)])
         self._K, self._K2 = K, K @ K
         self._has_slider = not bool(np.all(self._is_hinge))
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
-        self.lower = _frozen(np.array([lo for lo, _ in lims]))
-        self.upper = _frozen(np.array([hi for _, hi in lims]))
+        self.lower: FloatArray = _frozen(np.array([lo for lo, _ in lims], dtype=float))
+        self.upper: FloatArray = _frozen(np.array([hi for _, hi in lims], dtype=float))
         self._limited = bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
         # the pivot-to-pivot segments, then the last pivot to the tip (constant for hinges)
-        self._segments = _frozen(
-            np.linalg.norm(np.vstack([self._offsets[1:], self.tip[None]]), axis=1))
+        self._segments: FloatArray = _frozen(np.linalg.norm(
+            np.vstack([self._offsets[1:], self.tip[None]]), axis=1).astype(float))
         travel = np.where(self._is_hinge, 0.0, np.maximum(np.abs(self.lower), np.abs(self.upper)))
         outer = float(self._segments.sum() + travel.sum())
         inner = max(0.0, 2.0 * float(self._segments.max()) - float(self._segments.sum()))
@@ -184,7 +188,7 @@ class Chain:
     @property
     def base(self) -> FloatArray:
         """r'₁, the first pivot, which no joint moves."""
-        return self._offsets[0].copy()
+        return cast(FloatArray, self._offsets[0].copy())
 
     @property
     def segments(self) -> FloatArray:
@@ -235,8 +239,8 @@ class Chain:
     def within_limits(self, phi: ArrayLike, atol: float = 1e-12) -> bool:
         """Whether every joint of ``phi`` (M,) or (B, M) is within its limits (± ``atol``)."""
         arr = self.check_phi(phi, batch=True)
-        atol = as_float("atol", atol)
-        return bool(np.all(arr >= self.lower - atol) and np.all(arr <= self.upper + atol))
+        tol = as_float("atol", atol)
+        return bool(np.all(arr >= self.lower - tol) and np.all(arr <= self.upper + tol))
 
     def sample_phi(self, rng: np.random.Generator, n: int | None = None) -> FloatArray:
         """Random poses, uniform within the limits.
@@ -343,7 +347,7 @@ class Chain:
         J -= a2[..., 2:5] * d2[..., 1:4]
         if self._has_slider:
             J[..., ~self._is_hinge, :] = k.axes[..., ~self._is_hinge, :]
-        return np.swapaxes(J, -1, -2)
+        return cast(FloatArray, np.swapaxes(J, -1, -2))
 
     # --- public -----------------------------------------------------------------------------
     def kinematics(self, phi: ArrayLike) -> Kinematics:
@@ -415,7 +419,8 @@ class Chain:
                            method: str = "central") -> FloatArray:
         """J by finite differences of :meth:`end_effector`: the lecture's fallback."""
         check_choice("method", method, ("forward", "backward", "central"))
-        return _numerical_jacobian(self.end_effector, self.check_phi(phi), h=h, method=method)
+        J = _numerical_jacobian(self.end_effector, self.check_phi(phi), h=h, method=method)
+        return cast(FloatArray, J)
 
 
 class PlanarArm(Chain):

@@ -104,7 +104,7 @@ class IKBatchResult(Sequence[IKResult]):
     @property
     def converged(self) -> NDArray[np.bool_]:
         """Each goal's ``error <= tol``, (B,)."""
-        return self._codes == STATUSES.index("converged")
+        return np.equal(self._codes, STATUSES.index("converged"))
 
     def __len__(self) -> int:
         return int(self.phi.shape[0])

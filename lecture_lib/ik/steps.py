@@ -8,9 +8,10 @@ per goal (B,).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TypeAlias
+from typing import TypeAlias, cast
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._validation import FloatArray
 from ..chain import Chain
@@ -30,22 +31,22 @@ def transposed(J: FloatArray) -> FloatArray:
 
 def matvec(A: FloatArray, x: FloatArray) -> FloatArray:
     """A x, for one matrix and vector or a batch of them."""
-    return A @ x if A.ndim == 2 else (A @ x[..., None])[..., 0]  # type: ignore[no-any-return]
+    return A @ x if A.ndim == 2 else (A @ x[..., None])[..., 0]
 
 
 def dot(u: FloatArray, v: FloatArray) -> FloatArray:
     """⟨u, v⟩ along the last axis."""
-    return u @ v if u.ndim == 1 else np.einsum("...n,...n->...", u, v)  # type: ignore[no-any-return]
+    return cast(FloatArray, u @ v if u.ndim == 1 else np.einsum("...n,...n->...", u, v))
 
 
 def sum_of_squares(A: FloatArray) -> FloatArray:
     """‖A‖²_F of one matrix, or of each matrix in a batch."""
-    return np.vdot(A, A) if A.ndim == 2 else np.einsum("...nm,...nm->...", A, A)  # type: ignore[no-any-return]
+    return cast(FloatArray, np.vdot(A, A) if A.ndim == 2 else np.einsum("...nm,...nm->...", A, A))
 
 
 def norms(v: FloatArray) -> FloatArray:
     """|v| along the last axis: a number for one vector, (B,) for a batch."""
-    return np.sqrt(dot(v, v))
+    return cast(FloatArray, np.sqrt(dot(v, v)))
 
 
 def step_inverse(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
@@ -57,7 +58,7 @@ def step_inverse(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.
     >>> step_inverse(J, np.array([1.0, 0.0]))
     array([ 0.5, -1. ])
     """
-    return np.linalg.solve(J, de[..., None])[..., 0]
+    return cast(FloatArray, np.linalg.solve(J, de[..., None])[..., 0])
 
 
 def step_transpose(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) -> FloatArray:
@@ -79,7 +80,7 @@ def step_pinv(J: FloatArray, de: FloatArray, damping: FloatArray | float = 0.0) 
     J⁺ = Σ (1/σᵢ) vᵢ uᵢᵀ over the singular values σᵢ > 10⁻¹⁰ σ_max: directions with
     σᵢ = 0 are dropped, so J⁺ exists at a singular pose, but a small σᵢ makes a large step.
     """
-    return matvec(np.linalg.pinv(J, rcond=1e-10), de)
+    return matvec(cast(FloatArray, np.linalg.pinv(J, rcond=1e-10)), de)
 
 
 def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> FloatArray:
@@ -98,9 +99,9 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     A = J @ transposed(J)
     if A.ndim == 2:
         A.flat[:: A.shape[0] + 1] += lam2  # J Jᵀ + λ² I
-        return transposed(J) @ np.linalg.solve(A, de)  # type: ignore[no-any-return]
+        return transposed(J) @ np.linalg.solve(A, de)
     A += lam2[..., None, None] * np.eye(A.shape[-1])
-    return matvec(transposed(J), np.linalg.solve(A, de[..., None])[..., 0])
+    return matvec(transposed(J), cast(FloatArray, np.linalg.solve(A, de[..., None])[..., 0]))
 
 
 STEPS: dict[str, StepRule] = {
@@ -123,11 +124,11 @@ def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray:
     DLS never steps further than ‖ΔΦ‖ ≤ ‖Δe‖/(2λ), and this λ ≥ ‖Δe‖/√2, so a hinge chain
     turns by at most 1/√2 ≈ 0.71 rad in one step, however singular J is.
     """
-    return np.sqrt(0.5 * dot(de, de) + lam0 * lam0)
+    return cast(FloatArray, np.sqrt(0.5 * dot(de, de) + lam0 * lam0))
 
 
 def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
-                  upper: FloatArray) -> FloatArray:
+                  upper: FloatArray) -> NDArray[np.bool_]:
     """Joints at a limit that ΔΦ pushes further out: (M,) or (B, M) booleans."""
     return ((phi <= lower) & (dphi < 0)) | ((phi >= upper) & (dphi > 0))
 

@@ -21,7 +21,8 @@ GO_ON = -1
 IMPROVEMENT = 1e-12
 
 
-def beyond_reach(chain: Chain, goal: FloatArray, tol: float) -> tuple[FloatArray, FloatArray]:
+def beyond_reach(chain: Chain, goal: FloatArray,
+                 tol: float) -> tuple[NDArray[np.bool_], FloatArray]:
     """Whether no pose can reach ``goal`` (it lies outside the chain's shell), and the
     smallest error any pose can have then (plus ``tol``): a number or (B,) per goal."""
     inner, outer = chain.shell
@@ -37,7 +38,8 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
 
 
 def stop_code(chain: Chain, method: str, error: FloatArray | float, r: FloatArray,
-              J: FloatArray, phi: FloatArray, since: FloatArray | int, beyond: FloatArray,
+              J: FloatArray, phi: FloatArray, since: NDArray[np.int_] | int,
+              beyond: NDArray[np.bool_],
               floor: FloatArray, *, tol: float, patience: int, last: bool) -> NDArray[np.int_]:
     """The status each goal stops with now, or ``GO_ON``.
 
