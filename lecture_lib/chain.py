@@ -221,7 +221,7 @@ class Chain:
         """``phi`` as a finite float array of shape (M,) (or (B, M) with ``batch=True``),
         or a ValueError naming ``name``."""
         if (type(phi) is np.ndarray and phi.dtype == np.float64  # the solver's own poses
-                and phi.shape[-1:] == (self.dof,) and (phi.ndim == 1 or batch and phi.ndim == 2)
+                and phi.shape[-1:] == (self.dof,) and (phi.ndim == 1 or (batch and phi.ndim == 2))
                 and np.isfinite(phi).all()):
             return phi
         if batch and np.ndim(phi) == 2:
