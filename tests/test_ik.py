@@ -69,20 +69,34 @@ def test_history_is_consistent(method):
     np.testing.assert_allclose(r.e, arm.end_effector(r.phi))
 
 
-def test_batch_and_single_solves_agree():
+AGREE_CASES = [(name, method) for name in CHAINS for method in ll.ik.METHODS
+               if method != "inverse" or name == "planar-2"]
+
+
+@pytest.mark.parametrize(("name", "method"), AGREE_CASES)
+def test_batch_and_single_solves_agree(name, method):
+    """The one-goal loop and the batched loop are built from the same parts: same status
+    and iteration count on every goal, poses equal to round-off."""
+    chain = CHAINS[name]()
+    goals = reachable_goals(chain, 30, seed=4)
+    phi0s = chain.sample_phi(np.random.default_rng(5), 30)
+    batch = ll.solve_ik_batch(chain, goals, phi0=phi0s, method=method, max_iter=60)
+    assert len(batch) == 30
+    for b in range(30):
+        single = ll.solve_ik(chain, goals[b], phi0=phi0s[b], method=method, max_iter=60)
+        assert (single.status, single.iterations) == (batch[b].status, batch[b].iterations)
+        np.testing.assert_allclose(single.phi, batch[b].phi, atol=1e-9)
+        np.testing.assert_allclose(single.phis, batch[b].phis, atol=1e-9)
+        np.testing.assert_allclose(single.errors, batch[b].errors, atol=1e-9)
+
+
+def test_ccd_leaves_a_joint_whose_axis_passes_through_the_tip():
+    """The Panda's last axis runs through its flange: turning it cannot move e, so CCD
+    must not turn it by an angle that round-off picks."""
     chain = seven_joint_arm()
-    goals = reachable_goals(chain, 20, seed=4)
-    rng = np.random.default_rng(5)
-    phi0s = chain.sample_phi(rng, 20)
-    for method in ["dls", "pinv", "transpose", "ccd"]:
-        batch = ll.solve_ik_batch(chain, goals, phi0=phi0s, method=method, max_iter=60)
-        assert len(batch) == 20
-        for b in range(20):
-            single = ll.solve_ik(chain, goals[b], phi0=phi0s[b], method=method, max_iter=60)
-            assert single.status == batch[b].status
-            assert single.iterations == batch[b].iterations
-            np.testing.assert_allclose(single.phi, batch[b].phi, atol=1e-9)
-            np.testing.assert_allclose(single.phis, batch[b].phis, atol=1e-9)
+    phi0 = chain.sample_phi(np.random.default_rng(3))
+    r = ll.solve_ik(chain, reachable_goals(chain, 1, seed=8)[0], phi0=phi0, method="ccd")
+    np.testing.assert_allclose(r.phis[:, 6], phi0[6], atol=0)
 
 
 @pytest.mark.parametrize("method", ["dls", "pinv", "transpose", "ccd"])
