@@ -181,8 +181,32 @@ def single_solves(n_goals):
     return summary
 
 
+def targets(summary, per_goal):
+    """The ratios the speed targets are stated in, from this run's figures."""
+    print("\n# Targets, from the figures above (fixed start; ratio = peer time / ours)")
+    for (name, start), rows in summary.items():
+        if start != "fixed start":
+            continue
+        by = {row.name: row for row in rows}
+        ours_row = rows[0]
+        for peer, want in (("robotics-toolbox ikine_LM (Python)", 2.0),
+                           ("ikpy inverse_kinematics", 50.0)):
+            if peer in by:
+                ratio = by[peer].median / ours_row.median
+                verdict = "met" if ratio >= want else "missed"
+                print(f"  {name:<16} single solve vs {peer:<36} {ratio:6.2f}x "
+                      f"(target >= {want:g}x: {verdict})")
+        cpp = by.get("robotics-toolbox ik_LM (C++)")
+        if cpp is not None and name in per_goal:
+            n, t = per_goal[name]
+            verdict = "met" if t <= cpp.median else "missed"
+            print(f"  {name:<16} batch per goal at N = {n} {fmt(t):>9} vs C++ ik_LM per solve "
+                  f"{fmt(cpp.median):>9} ({verdict})")
+
+
 def batched(sizes):
     print("\n# Many goals at once: solve_ik_batch, per-goal time (total / N)")
+    largest = {}
     for name, chain in problems().items():
         header(f"{name}, fixed start")
         for n in sizes:
@@ -194,6 +218,8 @@ def batched(sizes):
             ok = measured_ok(chain, rs.phi, goals)
             print(Row(f"solve_ik_batch N = {n}", [per_goal], ok, rs.iterations,
                       per_goal=True).line())
+            largest[name] = (n, per_goal)
+    return largest
 
 
 def basins(grid):
@@ -281,8 +307,9 @@ def main(argv=None):
     sizes = (200, 2000) if args.quick else (200, 10_000)
     print(f"lecture_lib {ll.__version__}, numpy {np.__version__}, Python {sys.version.split()[0]}")
     import_time()
-    single_solves(n_goals)
-    batched(sizes)
+    summary = single_solves(n_goals)
+    per_goal = batched(sizes)
+    targets(summary, per_goal)
     basins(100 if args.quick else 200)
     widget_latency()
     if not args.no_notebooks:
