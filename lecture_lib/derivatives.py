@@ -9,17 +9,19 @@ and approximates it with a small but finite :math:`\\Delta x` (here ``h``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._validation import as_array, as_float, as_vector, check_callable, check_choice
+from ._validation import FloatArray, as_array, as_float, as_vector, check_callable, check_choice
 
 METHODS = ("forward", "backward", "central")
 _EPS = np.finfo(float).eps
 
 
-def default_step(x, method: str = "central"):
+def default_step(x: ArrayLike, method: str = "central") -> FloatArray:
     """The step h that balances truncation and round-off error.
 
     About :math:`\\sqrt{\\epsilon}` for the one-sided differences (error ~ h) and
@@ -33,12 +35,12 @@ def default_step(x, method: str = "central"):
     6.055e-04
     """
     check_choice("method", method, METHODS)
-    scale = np.maximum(1.0, np.abs(np.asarray(x, dtype=float)))
-    base = np.sqrt(_EPS) if method in ("forward", "backward") else np.cbrt(_EPS)
+    scale: FloatArray = np.maximum(1.0, np.abs(np.asarray(x, dtype=np.float64)))
+    base = float(np.sqrt(_EPS) if method in ("forward", "backward") else np.cbrt(_EPS))
     return base * scale
 
 
-def _difference(f, x, h, method):
+def _difference(f: Callable[[float], float], x: float, h: float, method: str) -> FloatArray:
     """One difference quotient; x and h broadcast together.
 
     numpy's warnings are silenced here: a non-finite result is reported by the caller,
@@ -48,11 +50,11 @@ def _difference(f, x, h, method):
         return _quotient(f, x, h, method)
 
 
-def _quotient(f, x, h, method):
-    def val(t):
+def _quotient(f: Callable[[float], float], x: float, h: float, method: str) -> FloatArray:
+    def val(t: float) -> FloatArray:
         out = f(t)
         try:
-            return np.asarray(out, dtype=float)
+            return np.asarray(out, dtype=np.float64)
         except (TypeError, ValueError):
             raise TypeError(f"f must return numbers, got {out!r}") from None
 
@@ -63,7 +65,9 @@ def _quotient(f, x, h, method):
     return (val(x + h) - val(x - h)) / (2.0 * h)
 
 
-def derivative(f, x, h=None, method: str = "central"):
+def derivative(
+    f: Callable[[float], float], x: float, h: float | None = None, method: str = "central"
+) -> float:
     """Approximate df/dx at ``x`` with a finite difference.
 
     Parameters
@@ -95,17 +99,22 @@ def derivative(f, x, h=None, method: str = "central"):
     check_callable("f", f)
     check_choice("method", method, METHODS)
     x = as_float("x", x)
-    h = default_step(x, method) if h is None else as_float("h", h, positive=True)
-    slope = _difference(f, x, float(h), method)
-    slope = np.asarray(slope, dtype=float)
+    step = float(default_step(x, method)) if h is None else as_float("h", h, positive=True)
+    slope = _difference(f, x, step, method)
+    slope = np.asarray(slope, dtype=np.float64)
     if slope.ndim != 0:
         raise ValueError(f"f must return a scalar, got an array of shape {slope.shape}")
     if not np.isfinite(slope):
-        raise ValueError(f"f is not finite near x = {x} (with h = {float(h)}): no derivative there")
+        raise ValueError(f"f is not finite near x = {x} (with h = {step}): no derivative there")
     return float(slope)
 
 
-def numerical_jacobian(f, x, h=None, method: str = "central"):
+def numerical_jacobian(
+    f: Callable[[FloatArray], ArrayLike],
+    x: ArrayLike,
+    h: float | None = None,
+    method: str = "central",
+) -> FloatArray:
     """The Jacobian J = df/dx of a vector function, one finite difference per column.
 
     Column j is :math:`\\partial \\mathbf{f} / \\partial x_j`, found by nudging ``x[j]``
@@ -140,8 +149,10 @@ def numerical_jacobian(f, x, h=None, method: str = "central"):
         return _jacobian_columns(f, x, hs, method)
 
 
-def _jacobian_columns(f, x, hs, method):
-    f0 = np.atleast_1d(np.asarray(f(x), dtype=float))
+def _jacobian_columns(
+    f: Callable[[FloatArray], ArrayLike], x: FloatArray, hs: FloatArray, method: str
+) -> FloatArray:
+    f0 = np.atleast_1d(np.asarray(f(x), dtype=np.float64))
     if f0.ndim != 1:
         raise ValueError(f"f must return a vector, got an array of shape {f0.shape}")
     J = np.empty((f0.size, x.size))
@@ -149,11 +160,12 @@ def _jacobian_columns(f, x, hs, method):
         step = np.zeros_like(x)
         step[j] = hs[j]
         if method == "forward":
-            col = (np.asarray(f(x + step), dtype=float) - f0) / hs[j]
+            col = (np.asarray(f(x + step), dtype=np.float64) - f0) / hs[j]
         elif method == "backward":
-            col = (f0 - np.asarray(f(x - step), dtype=float)) / hs[j]
+            col = (f0 - np.asarray(f(x - step), dtype=np.float64)) / hs[j]
         else:
-            col = (np.asarray(f(x + step), dtype=float) - np.asarray(f(x - step), dtype=float))
+            col = (np.asarray(f(x + step), dtype=np.float64)
+                   - np.asarray(f(x - step), dtype=np.float64))
             col = col / (2.0 * hs[j])
         J[:, j] = np.reshape(col, f0.shape)
     if not np.all(np.isfinite(J)):
@@ -174,8 +186,8 @@ class ErrorStudy:
     method : str
     """
 
-    hs: np.ndarray
-    errors: np.ndarray
+    hs: FloatArray
+    errors: FloatArray
     method: str
 
     def slope(self, h_min: float, h_max: float) -> float:
@@ -194,7 +206,13 @@ class ErrorStudy:
         return float(self.hs[int(np.argmin(self.errors))])
 
 
-def finite_difference_error(f, x, exact, hs=None, method: str = "forward") -> ErrorStudy:
+def finite_difference_error(
+    f: Callable[[float], float],
+    x: float,
+    exact: float,
+    hs: ArrayLike | None = None,
+    method: str = "forward",
+) -> ErrorStudy:
     """Measure ``|difference quotient - exact derivative|`` for many steps h.
 
     On a log-log plot the error falls like h (forward, backward) or h² (central) while
@@ -230,7 +248,7 @@ def finite_difference_error(f, x, exact, hs=None, method: str = "forward") -> Er
     hs = np.logspace(-15, 0, 61) if hs is None else np.sort(as_array("hs", hs, (None,)))
     if hs.size == 0 or np.any(hs <= 0):
         raise ValueError("hs must be a non-empty array of steps > 0")
-    approx = np.array([_difference(f, x, float(h), method) for h in hs], dtype=float)
+    approx = np.array([_difference(f, x, float(h), method) for h in hs], dtype=np.float64)
     if not np.all(np.isfinite(approx)):
         raise ValueError(f"f is not finite near x = {x}")
     return ErrorStudy(hs=hs, errors=np.abs(approx - exact), method=method)

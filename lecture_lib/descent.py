@@ -9,11 +9,12 @@ With β = 1 this is Newton's method for the root of f(x) - g.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import as_float, check_beta, check_callable, check_max_iter, check_tol
+from ._validation import FloatArray, as_float, check_beta, check_callable, check_max_iter, check_tol
 from .derivatives import derivative
 
 STATUSES = ("converged", "max_iter", "stalled")
@@ -45,9 +46,9 @@ class DescentResult:
     converged: bool
     status: str
     iterations: int
-    xs: np.ndarray
-    fs: np.ndarray
-    slopes: np.ndarray
+    xs: FloatArray
+    fs: FloatArray
+    slopes: FloatArray
     goal: float
 
     @property
@@ -63,13 +64,13 @@ class DescentResult:
 
 
 def gradient_descent(
-    f,
-    x0,
-    goal=0.0,
-    dfdx=None,
-    beta=1.0,
-    tol=1e-10,
-    max_iter=100,
+    f: Callable[[float], float],
+    x0: float,
+    goal: float = 0.0,
+    dfdx: Callable[[float], float] | None = None,
+    beta: float = 1.0,
+    tol: float = 1e-10,
+    max_iter: int = 100,
     *,
     patience: int = 10,
 ) -> DescentResult:
@@ -131,21 +132,21 @@ def gradient_descent(
     max_iter = check_max_iter(max_iter)
     patience = check_max_iter(patience, "patience")
 
-    def value(x):
+    def value(x: float) -> float:
         with np.errstate(all="ignore"):  # non-finite values end the descent as "stalled"
-            fx = np.asarray(f(x), dtype=float)
+            fx = np.asarray(f(x), dtype=np.float64)
         if fx.ndim != 0:
             raise ValueError(f"f must return a scalar, got an array of shape {fx.shape}")
         return float(fx)
 
-    def slope(x):
+    def slope(x: float) -> float:
         if dfdx is None:
             try:
                 return derivative(value, x)
             except ValueError:
                 return float("nan")
         with np.errstate(all="ignore"):
-            s = np.asarray(dfdx(x), dtype=float)
+            s = np.asarray(dfdx(x), dtype=np.float64)
         if s.ndim != 0:
             raise ValueError(f"dfdx must return a scalar, got an array of shape {s.shape}")
         return float(s)
@@ -153,7 +154,9 @@ def gradient_descent(
     f_i = value(x)
     if not np.isfinite(f_i):
         raise ValueError(f"f(x0) must be finite, got {f_i} at x0 = {x}")
-    xs, fs, slopes = [x], [f_i], []
+    xs: list[float] = [x]
+    fs: list[float] = [f_i]
+    slopes: list[float] = []
     best, since_best = 0, 0
     status = "max_iter"
     for _ in range(max_iter + 1):

@@ -7,17 +7,18 @@ The lecture: "r transforms as a position [r_x r_y r_z 1] and a transforms as a d
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._validation import as_array, as_float, as_vector, unit_vector
+from ._validation import FloatArray, as_array, as_float, as_vector, unit_vector
 
 
-def skew(a) -> np.ndarray:
+def skew(a: ArrayLike) -> FloatArray:
     """The cross-product matrix K of a 3-vector: ``skew(a) @ v == np.cross(a, v)``."""
-    ax, ay, az = a
-    return np.array([[0.0, -az, ay], [az, 0.0, -ax], [-ay, ax, 0.0]])
+    ax, ay, az = np.asarray(a, dtype=np.float64)
+    return np.array([[0.0, -az, ay], [az, 0.0, -ax], [-ay, ax, 0.0]], dtype=np.float64)
 
 
-def rotation(axis, angle) -> np.ndarray:
+def rotation(axis: ArrayLike, angle: float) -> FloatArray:
     """Rotation by ``angle`` (radians, right-handed) about the unit ``axis``, as a 4x4 matrix.
 
     Rodrigues' formula, with K the cross-product matrix of the unit axis:
@@ -46,7 +47,7 @@ def rotation(axis, angle) -> np.ndarray:
     return M
 
 
-def translation(v) -> np.ndarray:
+def translation(v: ArrayLike) -> FloatArray:
     """Translation by the 3-vector ``v``, as a 4x4 matrix.
 
     Examples
@@ -59,14 +60,14 @@ def translation(v) -> np.ndarray:
     return M
 
 
-def _check_matrix(W) -> np.ndarray:
+def _check_matrix(W: ArrayLike) -> FloatArray:
     W = as_array("W", W, (4, 4))
     if not np.allclose(W[3], [0.0, 0.0, 0.0, 1.0]):
         raise ValueError(f"W must be a homogeneous matrix with last row [0, 0, 0, 1], got {W[3]}")
     return W
 
 
-def transform_point(W, p) -> np.ndarray:
+def transform_point(W: ArrayLike, p: ArrayLike) -> FloatArray:
     """Apply W to a position: ``W @ [p_x, p_y, p_z, 1]`` (translation applies).
 
     This is how the lecture finds a joint's pivot in world space, r'ᵢ = W_parent · rᵢ.
@@ -80,7 +81,7 @@ def transform_point(W, p) -> np.ndarray:
     return W[:3, :3] @ as_vector("p", p, 3) + W[:3, 3]
 
 
-def transform_direction(W, a) -> np.ndarray:
+def transform_direction(W: ArrayLike, a: ArrayLike) -> FloatArray:
     """Apply W to a direction: ``W @ [a_x, a_y, a_z, 0]`` (translation ignored).
 
     This is how the lecture finds a joint's axis in world space, a'ᵢ = W_parent · aᵢ.
