@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import lecture_lib as ll
-from lecture_lib import plotting
+from lecture_lib import analysis, plotting
 
 
 def spatial_chain():
@@ -172,7 +172,7 @@ def test_manipulability_ellipse(ax2d, rng):
 def test_ellipse_points_for_more_joints_is_the_same_ellipse():
     arm = ll.planar_arm([1.0, 0.8, 0.6])
     J = arm.jacobian([0.3, 0.5, 0.7])
-    points = plotting.ellipse_points(J, [0.0, 0.0], n=400)
+    points = analysis.manipulability_ellipse(J, [0.0, 0.0], n=400)
     # the boundary of {J u : |u| = 1} satisfies x^T (J J^T)^-1 x = 1
     quad = np.einsum("ki,ij,kj->k", points, np.linalg.inv(J @ J.T), points)
     np.testing.assert_allclose(quad, 1.0, atol=1e-10)
@@ -182,16 +182,35 @@ def test_ik_path_goal_and_errors(ax2d, rng):
     arm = ll.planar_arm([1.0, 0.8])
     r = ll.solve_ik(arm, [0.5, 1.2], phi0=[0.3, 0.3])
     path = np.array([arm.end_effector(p) for p in r.phis])
-    line = plotting.draw_ik_path(ax2d, path[:2])
+    line = plotting.draw_points(ax2d, path[:2], connect=True, marker=".")
+    assert line.get_linestyle() == "-"
     plotting.update_points(line, path)
     np.testing.assert_allclose(line_points(line), path)
     goal = plotting.draw_goal_marker(ax2d, [0.5, 1.2])
     np.testing.assert_allclose(line_points(goal), [[0.5, 1.2]])
-    errors = plotting.draw_error_history(ax2d, r.errors[:1])
-    plotting.update_error_history(errors, r.errors)
-    np.testing.assert_allclose(line_points(errors), np.column_stack([np.arange(len(r.errors)),
-                                                                      r.errors]))
+    assert goal.get_linestyle() == "None" and goal.get_marker() == "*"
+    errors = plotting.draw_convergence(ax2d, r.errors[:1])
+    plotting.update_convergence(errors, r.errors)
+    np.testing.assert_allclose(line_points(errors["errors"]),
+                               np.column_stack([np.arange(len(r.errors)), r.errors]))
     assert ax2d.get_yscale() == "log"
+
+
+def test_points_and_paths_in_3d(ax3d):
+    trail = plotting.draw_points(ax3d, [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]], connect=True)
+    np.testing.assert_allclose(line_points(trail), [[0, 0, 0], [1, 2, 3]])
+    plotting.update_points(trail, [0.5, 0.5, 0.5])
+    np.testing.assert_allclose(line_points(trail), [[0.5, 0.5, 0.5]])
+    planar = plotting.draw_points(ax3d, [[1.0, 2.0]])  # a planar point lies in z = 0
+    np.testing.assert_allclose(line_points(planar), [[1.0, 2.0, 0.0]])
+
+
+def test_workspace_circles(ax2d):
+    arm = ll.planar_arm([1.0, 0.4])
+    outer, inner = plotting.draw_workspace(ax2d, arm)
+    np.testing.assert_allclose(np.linalg.norm(line_points(outer), axis=1), 1.4)
+    np.testing.assert_allclose(np.linalg.norm(line_points(inner), axis=1), 0.6)
+    assert len(plotting.draw_workspace(ax2d, ll.planar_arm([1.0, 1.0]))) == 1  # inner = 0
 
 
 def test_shadow_lies_on_the_floor(ax3d, rng):

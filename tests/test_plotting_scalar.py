@@ -113,21 +113,25 @@ def test_descent_path_shows_the_first_k_steps(ax, k):
     assert artists["current"].get_xydata().tolist() == [[r.xs[shown], r.fs[shown]]]
 
 
-def test_error_curve_floors_exact_zeros(ax):
-    line = plotting.draw_error_curve(ax, [2.0, 0.5, 0.0], floor=1e-16)
+def test_error_history_floors_exact_zeros(ax):
+    line = plotting.draw_convergence(ax, [2.0, 0.5, 0.0], floor=1e-16)["errors"]
     assert line.get_xydata().tolist() == [[0, 2.0], [1, 0.5], [2, 1e-16]]
     assert ax.get_yscale() == "log"
+    plotting.update_convergence({"errors": line}, [0.0, 3.0], floor=1e-16)
+    assert line.get_xydata().tolist() == [[0, 1e-16], [1, 3.0]]
 
 
 def test_arrows_hold_origins_and_vectors(ax):
-    q = plotting.draw_arrows(ax, [[0.0, 1.0], [2.0, 3.0]], [[0.5, -0.5], [1.0, 0.0]])
+    artists = plotting.draw_vectors(ax, [[0.0, 1.0], [2.0, 3.0]], [[0.5, -0.5], [1.0, 0.0]],
+                                    colors="C0", label="v")
+    q = artists["arrows"]
     np.testing.assert_array_equal(q.get_offsets(), [[0.0, 1.0], [2.0, 3.0]])
     np.testing.assert_array_equal(q.U, [0.5, 1.0])
     np.testing.assert_array_equal(q.V, [-0.5, 0.0])
-    plotting.update_arrows(q, [[1.0, 1.0], [0.0, 0.0]], [[0.0, 2.0], [3.0, 4.0]])
+    assert q.get_label() == "v"
+    plotting.update_vectors(artists, [[1.0, 1.0], [0.0, 0.0]], [[0.0, 2.0], [3.0, 4.0]])
     np.testing.assert_array_equal(q.get_offsets(), [[1.0, 1.0], [0.0, 0.0]])
     np.testing.assert_array_equal(q.V, [2.0, 4.0])
-
 
 
 def _inside_view(ax, xs, ys):
@@ -139,9 +143,9 @@ def test_drawings_make_room_for_themselves():
     # alone on fresh axes, each drawing must lie inside the view
     r = ll.gradient_descent(cube, 2.0, 0.0, cube_slope)
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3)
-    plotting.draw_error_curve(ax1, [1.0, 1e-3, 1e-9])
+    plotting.draw_convergence(ax1, [1.0, 1e-3, 1e-9])
     plotting.draw_descent_path(ax2, r)
-    plotting.draw_arrows(ax3, [0.0, 0.0], [3.0, 4.0])
+    plotting.draw_vectors(ax3, [0.0, 0.0], [3.0, 4.0])
     assert _inside_view(ax1, [0, 2], [1e-9, 1.0])
     assert _inside_view(ax2, r.xs, r.fs)
     assert _inside_view(ax3, [0.0, 3.0], [0.0, 4.0])

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import lecture_lib as ll
-from lecture_lib import plotting
+from lecture_lib import analysis, plotting
 
 
 @pytest.fixture
@@ -92,11 +92,9 @@ def test_comparison_wraps_long_group_names(ax):
     assert [t.get_text() for t in ax.get_xticklabels()] == ["Panda +\nlimits"]
 
 
-def test_basin_labels_classes():
-    labels = plotting.basin_labels(
-        ["converged", "converged", "stalled", "singular", "max_iter", "unreachable"],
-        [[0, -0.5], [0, 0.5], [0, 0], [0, 0], [0, 0], [0, 0]])
-    np.testing.assert_array_equal(labels, [0, 1, 2, 3, 4, 5])
+def test_basin_classes_name_the_labels_of_analysis():
+    assert plotting.basin_labels is analysis.basin_labels  # the notebooks' old name
+    assert [name for name, _ in plotting.BASIN_CLASSES] == list(analysis.BASIN_NAMES)
 
 
 def test_basin_legend_lists_every_class(ax):

@@ -2,11 +2,10 @@
 
 import base64
 
-import ipywidgets
 import numpy as np
 import pytest
 
-from lecture_lib import widgets
+from lecture_lib import plotting, widgets
 
 
 @pytest.mark.parametrize(("value", "lo", "hi"), [(0.6, -np.pi, np.pi), (-0.5, -3.0718, -0.0698),
@@ -30,17 +29,15 @@ def test_css_classes_use_hyphens():
 
 
 def make_demo():
-    fig, ax = widgets.new_figure()
+    fig, ax = plotting.new_figure()
     (line,) = ax.plot([0, 1], [0, 0])
-    readout = ipywidgets.HTML()
 
     def update(a):
         line.set_data([0, 1], [0, a])
-        readout.value = f"a = {a:.2f}"
-        return {"a": a}
+        return f"a = {a:.2f}", {"a": a}
 
     return widgets.Demo(fig, {"line": line}, {"a": widgets.slider("a", 0.5, 0.0, 1.0)},
-                        readout, update, title="test")
+                        update, title="test")
 
 
 def test_demo_follows_its_controls_and_shows_a_still_image():
@@ -58,9 +55,47 @@ def test_demo_follows_its_controls_and_shows_a_still_image():
         demo.set(b=1.0)
 
 
-def test_picture_is_a_png_with_a_fixed_text():
-    fig, ax = widgets.new_figure(figsize=(3, 2))
-    ax.plot([0, 1], [1, 0])
-    bundle = widgets.picture(fig)._repr_mimebundle_()
-    assert bundle["text/plain"] == "<Figure size 300x200 with 1 Axes>"
-    assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
+def test_an_update_that_moves_a_control_is_not_reentered():
+    # update keeps b = round(a, 1): setting b fires the observer while update runs
+    fig, _ = plotting.new_figure()
+    controls = {"a": widgets.slider("a", 0.5, 0.0, 1.0), "b": widgets.slider("b", 0.5, 0.0, 1.0)}
+    calls, depth = [], [0]
+
+    def update(a, b):
+        depth[0] += 1
+        assert depth[0] == 1, "update re-entered"
+        calls.append((a, b))
+        controls["b"].value = round(a, 1)
+        depth[0] -= 1
+        return f"{a} {b}", {"a": a, "b": b}
+
+    demo = widgets.Demo(fig, {}, controls, update)
+    assert calls == [(0.5, 0.5)]
+    calls.clear()
+    demo.set(a=0.83)
+    assert calls == [(0.83, 0.5), (0.83, 0.8)]  # one more pass with the moved control
+    assert demo.state == {"a": 0.83, "b": 0.8} and demo.readout.value == "0.83 0.8"
+    calls.clear()
+    controls["a"].value = 0.2  # as a student moves the slider
+    assert calls == [(0.2, 0.8), (0.2, 0.2)]
+
+
+def test_set_moves_several_controls_in_one_update():
+    fig, _ = plotting.new_figure()
+    calls = []
+
+    def update(a, b):
+        calls.append((a, b))
+        return "", {}
+
+    demo = widgets.Demo(fig, {}, {"a": widgets.slider("a", 0.5, 0.0, 1.0),
+                                  "b": widgets.slider("b", 0.5, 0.0, 1.0)}, update)
+    demo.set(a=0.1, b=0.9)
+    assert calls == [(0.5, 0.5), (0.1, 0.9)]
+
+
+def test_toggle_checks_its_default():
+    t = widgets.toggle("method", ["dls", "pinv"], "pinv")
+    assert t.value == "pinv" and "ik-method" in t._dom_classes
+    with pytest.raises(ValueError, match="method"):
+        widgets.toggle("method", ["dls", "pinv"], "ccd")

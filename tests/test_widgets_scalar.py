@@ -2,6 +2,7 @@
 
 import re
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -18,7 +19,7 @@ def numbers(html):
 def secant():
     demo = widgets.secant_demo()
     yield demo
-    widgets.plt.close(demo.fig)
+    plt.close(demo.fig)
 
 
 @pytest.mark.parametrize("x, dx", [(1.0, 1.0), (0.5, 0.1), (-0.8, 0.01), (1.5, 1.5)])
@@ -45,7 +46,7 @@ def test_secant_demo_without_an_exact_derivative_uses_a_numerical_one():
     demo = widgets.secant_demo(f=np.sin, x=0.5, dx=0.2)
     assert demo.state["exact"] == pytest.approx(np.cos(0.5), abs=1e-9)
     assert "numerical" in demo.readout.value
-    widgets.plt.close(demo.fig)
+    plt.close(demo.fig)
 
 
 def cube(x):
@@ -60,7 +61,7 @@ def cube_slope(x):
 def descent():
     demo = widgets.descent_demo()
     yield demo
-    widgets.plt.close(demo.fig)
+    plt.close(demo.fig)
 
 
 @pytest.mark.parametrize("x0, goal, beta", [(2.0, 0.0, 1.0), (0.0, 0.0, 1.0), (-1.0, 3.0, 0.5),
@@ -80,7 +81,7 @@ def test_descent_demo_path_is_gradient_descent(descent, x0, goal, beta):
 
 def test_descent_demo_newton_two_cycle_is_stuck(descent):
     descent.set(x0=0.0, goal=0.0, beta=1.0)
-    assert descent.state["result"].status == "stuck"
+    assert descent.state["result"].status == "stalled"
     np.testing.assert_array_equal(descent.artists["points"].get_xdata()[:4], [0, 1, 0, 1])
     descent.set(beta=0.5)  # safer steps break the cycle
     assert descent.state["result"].x == pytest.approx(-1.769292354, abs=1e-6)
@@ -118,7 +119,7 @@ def test_int_slider_checks_its_default():
 def velocity():
     demo = widgets.velocity_demo()
     yield demo
-    widgets.plt.close(demo.fig)
+    plt.close(demo.fig)
 
 
 @pytest.mark.parametrize("t", [0.0, 1.0, 2.5, 4.0, 7.3, 12.5])
@@ -130,7 +131,7 @@ def test_velocity_demo_arrows_are_the_exact_derivatives(velocity, t):
     a = np.array([-0.25 * np.cos(t / 2), -np.sin(t)])
     np.testing.assert_allclose(velocity.artists["point"].get_xydata(), [r], atol=1e-12)
     for name, exact in (("velocity", v), ("acceleration", a)):
-        q = velocity.artists[name]
+        q = velocity.artists[name]["arrows"]
         np.testing.assert_allclose(q.get_offsets(), [r], atol=1e-12)
         np.testing.assert_allclose([q.U[0], q.V[0]], exact, atol=1e-6)
     np.testing.assert_allclose(velocity.state["v_exact"], v)
@@ -142,10 +143,10 @@ def test_velocity_demo_on_a_circle():
         return np.array([np.cos(t[0]), np.sin(t[0])])
 
     demo = widgets.velocity_demo(circle, t=1.0, t_range=(0.0, 6.0))
-    q = demo.artists["acceleration"]
+    q = demo.artists["acceleration"]["arrows"]
     np.testing.assert_allclose([q.U[0], q.V[0]], -circle([1.0]), atol=1e-6)  # a = -r
     assert "numerical − exact" not in demo.readout.value
-    widgets.plt.close(demo.fig)
+    plt.close(demo.fig)
 
 
 @pytest.mark.parametrize("dx", [1.0, 0.2, 0.01])

@@ -1,0 +1,265 @@
+"""Numbers the figures show that are not kinematics or solvers themselves.
+
+The manipulability ellipse of a Jacobian, where a chain's base is and how far it reaches,
+which solution a solve from a start pose ended in, and the derivatives of a planar path.
+Plotting and widgets draw these; nothing here draws (numpy and the library's math only).
+Every chain is used through its public API: ``dof``, ``lower``/``upper``,
+``joint_positions``, ``end_effector``, ``jacobian``, ``joint_axes``, ``e_size``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .derivatives import numerical_jacobian
+
+FloatArray = NDArray[np.float64]
+
+
+class ChainLike(Protocol):
+    """What the figures need of a chain (a ``Chain`` or a ``planar_arm``)."""
+
+    e_size: int
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+
+    @property
+    def dof(self) -> int: ...
+
+    def end_effector(self, phi: ArrayLike) -> NDArray[np.float64]: ...
+
+    def jacobian(self, phi: ArrayLike) -> NDArray[np.float64]: ...
+
+    def joint_positions(self, phi: ArrayLike) -> NDArray[np.float64]: ...
+
+    def joint_axes(self, phi: ArrayLike) -> NDArray[np.float64]: ...
+
+
+# --- the manipulability ellipse -----------------------------------------------------------
+def ellipse_axes(J: ArrayLike) -> FloatArray:
+    """The semi-axes σᵢuᵢ of the ellipse {J u : |u| = 1}, as columns: shape (N, min(N, M)).
+
+    With the singular value decomposition J = U Σ Vᵀ, the unit circle's point u = vᵢ maps to
+    J vᵢ = σᵢ uᵢ: the ellipse's axes point along the left singular vectors uᵢ, and are as
+    long as the singular values σᵢ (longest first). A zero σ is a singular direction.
+
+    Parameters
+    ----------
+    J : array_like, shape (N, M)
+
+    Returns
+    -------
+    ndarray, shape (N, min(N, M))
+        Column i is σᵢuᵢ.
+
+    Examples
+    --------
+    >>> np.abs(ellipse_axes([[0.0, 1.0], [2.0, 0.0]]))  # 2 along y, then 1 along x (± each)
+    array([[0., 1.],
+           [2., 0.]])
+    """
+    J = np.asarray(J, dtype=float)
+    U, sigma, _ = np.linalg.svd(J, full_matrices=False)
+    axes: FloatArray = U * sigma
+    return axes
+
+
+def manipulability_ellipse(J: ArrayLike, center: ArrayLike, n: int = 121) -> FloatArray:
+    """Points ``center + J u`` for unit vectors u: the manipulability ellipse, shape (n, 2).
+
+    {J u : |u| = 1} are the end-effector velocities that unit joint speeds can produce. It
+    flattens to a segment when J is singular. For a 2x2 J, u = (cos t, sin t) for t in
+    [0, 2π]; for M > 2 joints, u runs over the unit circle spanned by J's two leading right
+    singular vectors v₁, v₂, which traces the same ellipse: J (cos t v₁ + sin t v₂) =
+    cos t σ₁u₁ + sin t σ₂u₂, the boundary x with xᵀ (J Jᵀ)⁻¹ x = 1.
+
+    Parameters
+    ----------
+    J : array_like, shape (2, M)
+    center : array_like, shape (2,)
+    n : int
+        Number of points, the first and the last equal.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+
+    Examples
+    --------
+    >>> J = np.array([[2.0, 0.0], [0.0, 1.0]])  # semi-axes 2 along x, 1 along y
+    >>> manipulability_ellipse(J, [1.0, 0.0], n=5).round(12) + 0.0
+    array([[ 3.,  0.],
+           [ 1.,  1.],
+           [-1.,  0.],
+           [ 1., -1.],
+           [ 3.,  0.]])
+    """
+    J = np.asarray(J, dtype=float)[:2]
+    t = np.linspace(0.0, 2.0 * np.pi, n)
+    u = np.vstack([np.cos(t), np.sin(t)])
+    if J.shape[1] != 2:
+        _, _, vt = np.linalg.svd(J)
+        u = vt[:2].T @ u
+    points: FloatArray = np.asarray(center, dtype=float)[:2] + (J @ u).T
+    return points
+
+
+def smallest_singular_value(J: ArrayLike) -> float:
+    """σ_min of J: 0 at a singular pose, the length of the ellipse's shortest semi-axis."""
+    return float(np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)[-1])
+
+
+# --- where a chain is: its base, its reach, a valid default pose --------------------------
+def rest_pose(chain: ChainLike) -> FloatArray:
+    """Φ = 0 moved into the joint limits (each φᵢ clipped to [lowerᵢ, upperᵢ])."""
+    phi: FloatArray = np.clip(np.zeros(chain.dof), chain.lower, chain.upper)
+    return phi
+
+
+def base(chain: ChainLike) -> FloatArray:
+    """r'₁, the first pivot, which no joint moves: shape (N,)."""
+    point: FloatArray = np.array(chain.joint_positions(rest_pose(chain))[0], dtype=float)
+    return point
+
+
+def _segment(chain: ChainLike, phi: FloatArray, i: int) -> float:
+    points = chain.joint_positions(phi)
+    return float(np.linalg.norm(points[i + 1] - points[i]))
+
+
+def reach(chain: ChainLike, rtol: float = 1e-9) -> float:
+    """An upper bound on ``|e − base|`` over every pose within the limits.
+
+    Segment i (pivot r'ᵢ to r'ᵢ₊₁, the last to e) has a length that depends on φᵢ alone:
+    a hinge turns it (constant length), a slider slides along it. By the triangle
+    inequality |e − r'₁| is at most the sum of the segments' longest lengths; a slider's
+    longest is at one end of its travel (the length is convex in φᵢ), and ``inf`` for a
+    slider without limits.
+
+    Parameters
+    ----------
+    chain : Chain
+    rtol : float
+        Relative change of a segment's length under a unit move that tells a slider.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from lecture_lib import planar_arm
+    >>> reach(planar_arm([1.0, 0.8, 0.6]))
+    2.4
+    """
+    phi0 = rest_pose(chain)
+    total = 0.0
+    for i in range(chain.dof):
+        length = _segment(chain, phi0, i)
+        lengths = [length]
+        for limit, probe in ((chain.lower[i], phi0[i] - 1.0), (chain.upper[i], phi0[i] + 1.0)):
+            moved = phi0.copy()
+            moved[i] = limit if np.isfinite(limit) else probe
+            lengths.append(_segment(chain, moved, i))
+            if not np.isfinite(limit) and abs(lengths[-1] - length) > rtol * max(length, 1.0):
+                return float("inf")  # a slider without this limit slides on forever
+        total += max(lengths)
+    return total
+
+
+def workspace_radii(chain: ChainLike) -> tuple[float, float]:
+    """(inner, outer) radii of a hinge arm's workspace, an annulus about its base.
+
+    With segment lengths lᵢ, outer = Σ lᵢ and inner = max(0, 2 max lᵢ − Σ lᵢ): goals
+    between the two circles can be reached (ignoring joint limits).
+
+    Examples
+    --------
+    >>> from lecture_lib import planar_arm
+    >>> workspace_radii(planar_arm([1.0, 0.4]))
+    (0.6, 1.4)
+    """
+    phi0 = rest_pose(chain)
+    lengths = np.array([_segment(chain, phi0, i) for i in range(chain.dof)])
+    outer = float(lengths.sum())
+    return max(0.0, 2.0 * float(lengths.max()) - outer), outer
+
+
+# --- basins of convergence ----------------------------------------------------------------
+#: The outcomes of a solve in a basins picture, indexed by :func:`basin_labels`.
+BASIN_NAMES = (
+    "converged, elbow up (sin φ₂ < 0)",
+    "converged, elbow down (sin φ₂ > 0)",
+    "stalled",
+    "singular",
+    "max_iter",
+    "unreachable",
+)
+_BASIN_STATUS = ("converged", "converged", "stalled", "singular", "max_iter", "unreachable")
+
+
+def basin_labels(status: ArrayLike, phi: ArrayLike, elbow: int = 1) -> NDArray[np.int_]:
+    """The class of each solve in a basins picture: which solution, or why it failed.
+
+    Parameters
+    ----------
+    status : array_like of str, shape (B,)
+        ``rs.status`` of an :class:`~lecture_lib.ik.IKBatchResult`.
+    phi : array_like, shape (B, M)
+        ``rs.phi``; the sign of sin φ at joint ``elbow`` tells the two solutions of a
+        2-link arm apart.
+    elbow : int
+        Index of the elbow joint (1 for the lecture's 2-link arm).
+
+    Returns
+    -------
+    ndarray of int, shape (B,)
+        An index into :data:`BASIN_NAMES`: 0 converged with sin φ_elbow < 0 (elbow up),
+        1 converged with sin φ_elbow > 0 (elbow down), 2 stalled, 3 singular,
+        4 max_iter, 5 unreachable.
+
+    Examples
+    --------
+    >>> basin_labels(["converged", "converged", "singular"], [[0, -1.0], [0, 1.0], [0, 0]])
+    array([0, 1, 3])
+    """
+    status = np.asarray(status).astype(str)
+    phi = np.asarray(phi, dtype=float)
+    labels = np.array([_BASIN_STATUS.index(s) for s in status], dtype=int)
+    down = np.sin(phi[:, elbow]) > 0
+    labels[(status == "converged") & down] = 1
+    return labels
+
+
+# --- a point moving on a path -------------------------------------------------------------
+def path_derivatives(r: Callable[[FloatArray], ArrayLike], t: float
+                     ) -> tuple[FloatArray, FloatArray]:
+    """v = dr/dt and a = d²r/dt² of a path r(t) by central differences (one column each).
+
+    v uses the default step (∛ε); a differentiates that numerical v again with the larger
+    step ε^(1/4), which balances truncation (∝ h²) against the noise of the inner v (∝ 1/h).
+
+    Parameters
+    ----------
+    r : callable
+        ``r(t) -> (N,)``; ``t`` arrives as a length-1 array.
+    t : float
+
+    Returns
+    -------
+    (ndarray, ndarray), each shape (N,)
+
+    Examples
+    --------
+    >>> v, a = path_derivatives(lambda t: np.array([np.cos(t[0]), np.sin(t[0])]), 0.0)
+    >>> v.round(6) + 0.0, a.round(6) + 0.0
+    (array([0., 1.]), array([-1.,  0.]))
+    """
+    v = numerical_jacobian(r, [t])[:, 0]
+    h = np.finfo(float).eps ** 0.25 * max(1.0, abs(t))
+    a = numerical_jacobian(lambda s: numerical_jacobian(r, s)[:, 0], [t], h=h)[:, 0]
+    return np.asarray(v, dtype=float), np.asarray(a, dtype=float)

@@ -1,0 +1,185 @@
+"""What every subject's figures use: new figures, still pictures, points and paths.
+
+A point set is drawn by :func:`draw_points` (dots, or a path when ``connect=True``) on a
+plain axes or an ``Axes3D`` alike, and moved by :func:`update_points`.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+# --- figures and stills ---------------------------------------------------------------------
+def new_figure(*args: Any, **kwargs: Any) -> tuple[Figure, Any]:
+    """``plt.subplots`` without showing the figure (a demo shows it inside its widget).
+
+    Under ipympl (``%matplotlib widget``) the canvas is a widget: its header, footer and
+    toolbar are hidden and its size fixed. Returns ``(fig, ax)`` as ``plt.subplots`` does
+    (``ax`` an array of axes for a grid).
+    """
+    with plt.ioff():
+        fig, ax = plt.subplots(*args, **kwargs)
+    canvas = fig.canvas
+    if type(canvas).__module__.startswith("ipympl"):  # a clean, fixed-size canvas
+        for name in ("header_visible", "footer_visible", "toolbar_visible", "resizable"):
+            setattr(canvas, name, False)
+    return fig, ax
+
+
+def png_bytes(fig: Figure, dpi: int = 72) -> bytes:
+    """The figure as it is now, as PNG bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()
+
+
+class Picture:
+    """A still image of a figure for a notebook cell: PNG plus a fixed text.
+
+    Under ``%matplotlib widget`` a plain figure would show as a live canvas whose saved
+    output embeds its PNG in HTML (which nbval compares byte for byte). A Picture saves the
+    PNG as ``image/png`` (which nbval skips and every page renders) and a short,
+    deterministic ``text/plain``. The figure is closed.
+    """
+
+    def __init__(self, fig: Figure, dpi: int = 80) -> None:
+        self.data = png_bytes(fig, dpi)
+        self.text = repr(fig)
+        plt.close(fig)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, str]:
+        return {"image/png": base64.b64encode(self.data).decode("ascii"), "text/plain": self.text}
+
+
+def picture(fig: Figure, dpi: int = 80) -> Picture:
+    """``fig`` as a still image: end a static plotting cell with ``ll.plotting.picture(fig)``."""
+    return Picture(fig, dpi=dpi)
+
+
+# --- 2-D or 3-D lines -----------------------------------------------------------------------
+def is_3d(ax: Axes) -> bool:
+    """True for an ``Axes3D`` (made with ``projection="3d"``)."""
+    return getattr(ax, "name", "") == "3d"
+
+
+def as_points(points: ArrayLike) -> FloatArray:
+    """Points as a float array (K, D); a single point (D,) becomes (1, D)."""
+    return np.atleast_2d(np.asarray(points, dtype=float))
+
+
+def as_xyz(points: ArrayLike) -> FloatArray:
+    """Points (K, 2) or (K, 3) as (K, 3), a planar point lying in z = 0."""
+    points = as_points(points)
+    if points.shape[1] == 3:
+        return points
+    return np.column_stack([points, np.zeros(len(points))])
+
+
+def in_axes_dim(ax: Axes, points: ArrayLike) -> FloatArray:
+    """Points in the axes' dimension: (K, 3) on an Axes3D, else their x and y, (K, 2)."""
+    return as_xyz(points) if is_3d(ax) else as_points(points)[:, :2]
+
+
+def line_points(line: Line2D) -> FloatArray:
+    """The vertices of a Line2D, (K, 2), or of a 3-D Line3D, (K, 3)."""
+    if hasattr(line, "get_data_3d"):
+        return np.column_stack(line.get_data_3d()).astype(float)
+    return np.asarray(line.get_xydata(), dtype=float)
+
+
+def set_line(line: Line2D, points: ArrayLike) -> None:
+    """Move a Line2D (x, y) or a 3-D Line3D (x, y, z) to ``points`` (K, 2) or (K, 3)."""
+    if hasattr(line, "set_data_3d"):
+        xyz = as_xyz(points)
+        line.set_data_3d(xyz[:, 0], xyz[:, 1], xyz[:, 2])
+    else:
+        xy = as_points(points)
+        line.set_data(xy[:, 0], xy[:, 1])
+
+
+def new_line(ax: Axes, **options: Any) -> Line2D:
+    """An empty line on ``ax`` (a Line3D on an Axes3D), to be filled by :func:`set_line`."""
+    empty: list[float] = []
+    if is_3d(ax):
+        (line,) = ax.plot(empty, empty, empty, **options)
+    else:
+        (line,) = ax.plot(empty, empty, **options)
+    return line
+
+
+def include_in_view(ax: Axes, points: ArrayLike) -> None:
+    """Grow the axes' data limits to hold ``points`` (as ``ax.plot`` does for its data).
+
+    Limits set by hand (``set_xlim``, :func:`~lecture_lib.plotting.frame_chain`) stay.
+    """
+    points = as_points(points)
+    points = points[np.all(np.isfinite(points), axis=1)]
+    if len(points) == 0:
+        return
+    if is_3d(ax):
+        xyz = as_xyz(points)
+        ax.auto_scale_xyz(xyz[:, 0], xyz[:, 1], xyz[:, 2], True)  # type: ignore[attr-defined]
+    else:
+        ax.update_datalim(points[:, :2])
+        ax.autoscale_view()
+
+
+def draw_points(ax: Axes, points: ArrayLike, *, connect: bool = False, **options: Any
+                ) -> Line2D:
+    """Mark ``points`` (K, 2) or (K, 3) with dots, or, with ``connect=True``, draw the path.
+
+    One artist for a point set: f(x + Δx) and its linear estimate, the end effector's IK
+    path, a path r(t) sampled over t, a goal and its trail in 3-D.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or Axes3D
+        On a plain axes only x and y are drawn; on an Axes3D a planar point lies in z = 0.
+    points : array_like, shape (K, 2) or (K, 3), or one point (2,) or (3,)
+    connect : bool
+        False: markers only (default ``marker="o"``, ``zorder=3``); True: a line through
+        the points in order (no markers unless given).
+    **options
+        Passed to ``ax.plot`` (``color``, ``marker``, ``label``, ...).
+
+    Returns
+    -------
+    matplotlib.lines.Line2D
+        A Line3D on an Axes3D; move it with :func:`update_points`.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> draw_points(ax, [1.0, 2.0]).get_xydata().tolist()
+    [[1.0, 2.0]]
+    >>> draw_points(ax, [[0, 0], [1, 1]], connect=True).get_linestyle()
+    '-'
+    >>> plt.close(fig)
+    """
+    if not connect:
+        options.setdefault("marker", "o")
+        options.setdefault("linestyle", "none")
+        options.setdefault("zorder", 3)
+    line = new_line(ax, **options)
+    update_points(line, points)
+    include_in_view(ax, points)
+    return line
+
+
+def update_points(line: Line2D, points: ArrayLike) -> None:
+    """Move a line of :func:`draw_points` (or :func:`~lecture_lib.plotting.draw_goal_marker`)
+    to ``points``, in place."""
+    set_line(line, points)

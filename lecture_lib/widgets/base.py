@@ -1,0 +1,244 @@
+"""What every demo is built from: sliders with CSS classes, the Demo object, readouts.
+
+Every demo has one skeleton: validate its input, pick a default pose, make a figure and
+its artists, make the controls, then hand :class:`Demo` an ``update`` callable that moves
+the artists for the controls' values and returns the readout text and the state. The Demo
+wires the controls to ``update``, shows the readout, and guards against re-entry: an
+``update`` that moves a control (e.g. the iteration scrubber's range) is run once more
+with the new values, never inside itself.
+"""
+
+from __future__ import annotations
+
+import base64
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any, TypeVar
+
+import ipywidgets as widgets  # type: ignore[import-untyped]
+import numpy as np
+from matplotlib.figure import Figure
+from numpy.typing import ArrayLike, NDArray
+
+from ..analysis import ChainLike
+from ..plotting import png_bytes
+
+AnyChain = TypeVar("AnyChain", bound=ChainLike)
+
+#: What a demo's ``update(**values)`` returns: the readout's HTML and the state.
+View = tuple[str, dict[str, Any]]
+
+
+def css_class(name: str) -> str:
+    """The CSS class that marks control ``name`` for a browser test: ``goal_x`` -> ``ik-goal-x``."""
+    return "ik-" + name.replace("_", "-")
+
+
+def _check_default(name: str, value: float, lo: float, hi: float) -> None:
+    if not lo <= value <= hi:
+        raise ValueError(f"slider {name!r}: value {value} must lie in [{lo}, {hi}]")
+
+
+def _marked(control: Any, name: str) -> Any:
+    control.add_class(css_class(name))
+    return control
+
+
+def slider(name: str, value: float, lo: float, hi: float, step: float = 0.01,
+           description: str | None = None, readout_format: str = ".2f") -> Any:
+    """A FloatSlider whose default lies inside its range, with the CSS class ``ik-<name>``.
+
+    The class (underscores become hyphens: :func:`css_class`) lets a browser test find the
+    slider, e.g. ``.ik-goal-x [role='slider']``. The range is rounded inward to multiples of
+    ``step`` and the value to the nearest multiple: a browser slider snaps to the grid
+    ``min + k step``, so this way what Python computes is what the slider shows.
+
+    Returns
+    -------
+    ipywidgets.FloatSlider
+    """
+    _check_default(name, value, lo, hi)
+    lo = round(float(np.ceil(lo / step - 1e-9)) * step, 10) + 0.0
+    hi = round(float(np.floor(hi / step + 1e-9)) * step, 10) + 0.0
+    value = min(max(round(round(value / step) * step, 10), lo), hi) + 0.0
+    return _marked(widgets.FloatSlider(
+        value=value, min=lo, max=hi, step=step,
+        description=description if description is not None else name,
+        readout_format=readout_format, continuous_update=True,
+        layout=widgets.Layout(width="420px")), name)
+
+
+def int_slider(name: str, value: int, lo: int, hi: int, description: str | None = None) -> Any:
+    """An IntSlider (e.g. the iteration ``step`` to show) with the CSS class ``ik-<name>``.
+
+    The integer twin of :func:`slider`: the default must lie inside the range.
+
+    Returns
+    -------
+    ipywidgets.IntSlider
+    """
+    _check_default(name, value, lo, hi)
+    return _marked(widgets.IntSlider(
+        value=value, min=lo, max=hi, step=1,
+        description=description if description is not None else name,
+        continuous_update=True, layout=widgets.Layout(width="420px")), name)
+
+
+def toggle(name: str, options: Sequence[str], value: str, description: str | None = None
+           ) -> Any:
+    """ToggleButtons over ``options`` (e.g. the IK ``method``) with the CSS class ``ik-<name>``.
+
+    Returns
+    -------
+    ipywidgets.ToggleButtons
+    """
+    if value not in options:
+        raise ValueError(f"{name} must be one of {list(options)}, got {value!r}")
+    return _marked(widgets.ToggleButtons(
+        options=list(options), value=value,
+        description=description if description is not None else name), name)
+
+
+# --- readouts -------------------------------------------------------------------------------
+def vector_text(v: ArrayLike, digits: int = 3) -> str:
+    """A vector for a readout: ``[+1.234, -0.500]``."""
+    return "[" + ", ".join(f"{x:+.{digits}f}" for x in np.ravel(np.asarray(v, dtype=float))) + "]"
+
+
+def matrix_html(name: str, A: ArrayLike, digits: int = 3) -> str:
+    """A small matrix for a readout, one row per line, in a ``<pre>`` block."""
+    rows = [vector_text(row, digits) for row in np.atleast_2d(np.asarray(A, dtype=float))]
+    pad = " " * (len(name) + 3)
+    return f"<pre>{name} = " + f"\n{pad}".join(rows) + "</pre>"
+
+
+# --- input checks shared by the chain demos -----------------------------------------------
+def check_chain(chain: AnyChain, e_size: int) -> AnyChain:
+    """``chain`` if its e has ``e_size`` components (2: a planar arm, 3: spatial)."""
+    if chain.e_size != e_size:
+        kind = "a planar arm" if e_size == 2 else "a spatial chain"
+        raise ValueError(f"chain must be {kind} (e of size {e_size}), got e of size "
+                         f"{chain.e_size}")
+    return chain
+
+
+def pose(chain: ChainLike, phi: ArrayLike | None, default: Sequence[float] = (),
+         name: str = "phi") -> NDArray[np.float64]:
+    """``phi`` checked as a finite pose of shape (M,), or the default pose.
+
+    The default is ``default`` for the first joints, then 0.4 rad (a bent arm, not a
+    singular one) for the rest.
+    """
+    if phi is None:
+        return np.array((list(default) + [0.4] * chain.dof)[: chain.dof], dtype=float)
+    try:
+        arr = np.asarray(phi, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of {chain.dof} numbers, got {phi!r}") from None
+    if arr.shape != (chain.dof,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be {chain.dof} finite numbers (shape ({chain.dof},)), "
+                         f"got {phi!r}")
+    return arr
+
+
+# --- the demo ---------------------------------------------------------------------------------
+@dataclass(eq=False)
+class Demo:
+    """An interactive figure: controls, a figure, its artists and a text readout.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    artists : dict
+        The artists ``update`` changes, by name (a test reads their data).
+    controls : dict
+        The widgets a student moves, by name (``demo.controls["phi1"].value``).
+    update : callable
+        ``update(**values) -> (html, state)``: moves the artists for the given control
+        values, returns the readout's HTML and what it computed (e.g. ``phi``, ``e``,
+        ``J``). Wired to every control; never re-entered.
+    title : str
+
+    Attributes
+    ----------
+    readout : ipywidgets.HTML
+        Numbers for the current state (e.g. ``e = [1.23, 0.45]``); CSS class ``ik-readout``.
+    state : dict
+        What ``update`` computed last, for tests.
+    """
+
+    fig: Figure
+    artists: dict[str, Any]
+    controls: dict[str, Any]
+    update: Callable[..., View]
+    title: str = "demo"
+    readout: Any = field(init=False, repr=False)
+    state: dict[str, Any] = field(init=False, default_factory=dict)
+    _busy: bool = field(init=False, default=False, repr=False)
+    _moved: bool = field(init=False, default=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.readout = widgets.HTML()
+        self.readout.add_class("ik-readout")
+        for control in self.controls.values():
+            control.observe(self._on_change, names="value")
+        self._refresh()
+
+    def values(self) -> dict[str, Any]:
+        """The current value of every control."""
+        return {name: c.value for name, c in self.controls.items()}
+
+    def set(self, **values: Any) -> Demo:
+        """Move controls as a student would; the figure follows, in one update."""
+        unknown = set(values) - set(self.controls)
+        if unknown:
+            raise KeyError(f"no control named {sorted(unknown)}; controls: {sorted(self.controls)}")
+        self._busy = True
+        try:
+            for name, v in values.items():
+                self.controls[name].value = v
+        finally:
+            self._busy = False
+        self._refresh()
+        return self
+
+    def _on_change(self, change: Mapping[str, Any]) -> None:
+        if self._busy:  # moved by update itself (or by set): picked up by that pass
+            self._moved = True
+        else:
+            self._refresh()
+
+    def _refresh(self, passes: int = 3) -> None:
+        """Run ``update`` for the controls' values; again if it moved a control itself."""
+        self._busy = True
+        try:
+            for _ in range(passes):
+                self._moved = False
+                text, state = self.update(**self.values())
+                if not self._moved:
+                    break
+        finally:
+            self._busy = False
+        self.readout.value = text
+        self.state = dict(state)
+        if isinstance(self.fig.canvas, widgets.DOMWidget):  # a live ipympl canvas
+            self.fig.canvas.draw_idle()  # a non-interactive canvas renders on savefig
+
+    @cached_property
+    def widget(self) -> Any:
+        """The whole demo as one widget: controls, then the figure, then the readout."""
+        canvas = self.fig.canvas
+        figure = canvas if isinstance(canvas, widgets.DOMWidget) else widgets.Output()
+        return widgets.VBox([widgets.VBox(list(self.controls.values())), figure, self.readout])
+
+    def png(self, dpi: int = 72) -> bytes:
+        """The figure as it is now, as PNG bytes."""
+        return png_bytes(self.fig, dpi)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, Any]:
+        bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
+        bundle["text/plain"] = f"<{self.title}: {', '.join(self.controls)}>"
+        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        return bundle

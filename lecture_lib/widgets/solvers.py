@@ -1,0 +1,311 @@
+"""Solver demos: the IK loop step by step, every method on one goal, an arm following a goal.
+
+Each moves a goal g with sliders (:func:`goal_sliders`) and draws what
+:func:`~lecture_lib.solve_ik` returns: its ``phi`` and ``phis``, its ``errors``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from matplotlib.colors import to_hex
+from numpy.typing import ArrayLike
+
+from .. import analysis, plotting
+from ..analysis import ChainLike, FloatArray
+from ..chain import Chain, planar_arm
+from ..ik import solve_ik
+from .base import Demo, View, check_chain, int_slider, pose, slider, toggle, vector_text
+from .chains import chain_figure
+
+if TYPE_CHECKING:
+    from ..ik import IKResult
+
+#: The methods the demos offer, in the order of their colors.
+DEMO_METHODS = tuple(plotting.METHOD_COLORS)
+
+
+def goal_sliders(goal: ArrayLike, lo: ArrayLike, hi: ArrayLike, *, css: str = "goal_{}",
+                 description: str = "g_{}") -> dict[str, Any]:
+    """Sliders ``goal_x``, ``goal_y`` (, ``goal_z``) for g, with CSS classes ``ik-goal-x`` …
+
+    ``lo`` and ``hi`` bound each component (one number for all, or one per component).
+    """
+    goal = np.asarray(goal, dtype=float)
+    lo, hi = np.broadcast_to(lo, goal.shape), np.broadcast_to(hi, goal.shape)
+    return {f"goal_{axis}": slider(css.format(axis), float(goal[k]), float(lo[k]),
+                                   float(hi[k]), description=description.format(axis))
+            for k, axis in enumerate("xyz"[: goal.size])}
+
+
+def _goal(values: dict[str, Any]) -> FloatArray:
+    return np.array([values[f"goal_{axis}"] for axis in "xyz" if f"goal_{axis}" in values])
+
+
+def _planar_methods(chain: ChainLike, methods: Sequence[str] | None) -> list[str]:
+    """The methods a planar demo offers: "inverse" only for a square J."""
+    square = chain.dof == chain.e_size
+    return [m for m in (DEMO_METHODS if methods is None else methods)
+            if m != "inverse" or square]
+
+
+def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.1,
+            beta: float = 0.5, method: str = "inverse", phi0: ArrayLike | None = None,
+            tol: float = 1e-6, max_iter: int = 60,
+            title: str = "Jacobian IK, step by step") -> Demo:
+    """The basic Jacobian IK loop: pick a goal, β and a method, then scrub the iterations.
+
+    Controls: sliders ``goal_x``, ``goal_y`` (g) and ``beta`` (β); ``method``, toggle
+    buttons over the methods of :func:`~lecture_lib.ik.solve_ik` (CSS class ``ik-method``);
+    ``step``, an integer slider over the iterations 0 … n (CSS class ``ik-step``). Each
+    change runs ``solve_ik(chain, g, phi0, method, beta, tol, max_iter)``; the left panel
+    shows the arm at iteration k (the start pose faint), the end effector's path
+    e(Φ₀) … e(Φ_k) and the goal; the right panel the error |g − e| per iteration (log
+    scale), iteration k marked. With ``step`` at its right end, the scrubber follows the
+    last iteration when a new solve takes more steps.
+
+    Parameters
+    ----------
+    chain : PlanarArm, optional
+        Default: the lecture's 2-link arm ``planar_arm([1.0, 0.8])``.
+    goal_x, goal_y, beta : float
+        Starting control values.
+    method : str
+        Starting method ("inverse" needs a square J, i.e. a 2-link arm).
+    phi0 : array_like, shape (M,), optional
+        The start pose of every solve. Default: (-0.3, 1.2, 0.4, …), a bent pose.
+    tol, max_iter
+        As for :func:`~lecture_lib.ik.solve_ik`.
+    title : str
+
+    Returns
+    -------
+    Demo
+        ``artists``: ``"chain"``, ``"start"`` (draw_chain dicts), ``"path"``, ``"goal"``,
+        ``"errors"``, ``"current"``, ``"tol"``; ``state``: ``result`` (the IKResult),
+        ``k``, ``phi`` (= ``result.phis[k]``), ``e``, ``path``.
+    """
+    arm = check_chain(planar_arm([1.0, 0.8]) if chain is None else chain, 2)
+    methods = _planar_methods(arm, None)
+    start = pose(arm, phi0, default=(-0.3, 1.2), name="phi0")
+    reach = analysis.reach(arm)
+    lim = 1.15 * reach
+    controls = {
+        **goal_sliders([goal_x, goal_y], -lim, lim),
+        "beta": slider("beta", beta, 0.05, 1.0, description="β"),
+        "method": toggle("method", methods, method),
+        "step": int_slider("step", max_iter, 0, max_iter, description="k"),
+    }
+
+    fig, (ax, ax_err) = plotting.new_figure(
+        1, 2, figsize=(9.0, 4.0), gridspec_kw={"width_ratios": [1.0, 1.1], "wspace": 0.35})
+    plotting.frame_chain(ax, arm, margin=0.2 * reach)  # room for every goal
+    ax.set_title(title)
+    plotting.draw_workspace(ax, arm, color="0.6", linestyle=":", linewidth=1)
+    artists: dict[str, Any] = {
+        "start": plotting.draw_chain(ax, arm, start, color="0.6", alpha=0.5, base=False,
+                                     tip=False, zorder=2),
+        "path": plotting.draw_points(ax, arm.end_effector(start), connect=True, color="C3",
+                                     marker=".", linewidth=1.2, markersize=5),
+        "chain": plotting.draw_chain(ax, arm, start),
+        "goal": plotting.draw_goal_marker(ax, [goal_x, goal_y], zorder=5),
+    }
+    curves = plotting.draw_convergence(
+        ax_err, [1.0], floor=1e-16, tol=tol, color="C0", linewidth=1.2, markersize=3,
+        ylabel=r"error $|g - e|$", legend=False,
+        styles={"tol": {"color": "0.5", "label": None}})
+    artists.update(errors=curves["errors"], tol=curves["tol"],
+                   current=plotting.draw_points(ax_err, [0.0, 1.0], color="C3", markersize=8,
+                                                zorder=4))
+    ax_err.set_ylim(1e-13, 10.0)
+    ax_err.set_title("error per iteration")
+    last: dict[tuple[Any, ...], IKResult] = {}
+
+    def solve(goal: FloatArray, beta: float, method: str) -> IKResult:
+        key = (*goal, beta, method)
+        if key not in last:  # the scrubber moves often: solve once per goal, β and method
+            last.clear()
+            last[key] = solve_ik(arm, goal, phi0=start, method=method, beta=beta, tol=tol,
+                                 max_iter=max_iter)
+        return last[key]
+
+    def update(**values: Any) -> View:
+        goal = _goal(values)
+        r = solve(goal, values["beta"], values["method"])
+        step = controls["step"]
+        if step.max != r.iterations:  # moves step.value too: the Demo runs update again
+            follow = step.value >= step.max
+            step.max = r.iterations
+            if follow:
+                step.value = r.iterations
+        k = min(values["step"], r.iterations)
+        path = np.array([arm.end_effector(p) for p in r.phis[: k + 1]])
+        phi, e = r.phis[k], path[-1]
+        plotting.update_chain(artists["chain"], arm, phi)
+        plotting.update_points(artists["path"], path)
+        plotting.update_points(artists["goal"], goal)
+        errors = np.maximum(r.errors, 1e-16)
+        plotting.update_convergence(curves, errors)
+        plotting.update_points(artists["current"], [k, errors[k]])
+        ax_err.set_xlim(-0.5, max(r.iterations, 1) + 0.5)
+        return (f"<code>{r.method}: status = {r.status}, iterations = {r.iterations}, "
+                f"best error = {r.error:.2e}</code><br>"
+                f"<code>iteration k = {k}: Φ = {vector_text(phi)}, e = {vector_text(e)}, "
+                f"|g − e| = {r.errors[k]:.2e}</code>",
+                {"result": r, "k": k, "phi": phi, "e": e, "path": path, "goal": goal})
+
+    return Demo(fig, artists, controls, update, title=title)
+
+
+def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: float = 1.0,
+                    methods: Sequence[str] | None = None, phi0: ArrayLike | None = None,
+                    tol: float = 1e-6, max_iter: int = 200) -> Demo:
+    """Every IK method on the same goal: their solutions drawn at once, with their errors.
+
+    Sliders ``goal_x`` and ``goal_y`` (CSS classes ``ik-goal-x``, ``ik-goal-y``) move the goal
+    g. For each method, ``ll.solve_ik(chain, g, phi0, method)`` runs from the same start;
+    the left panel draws the arm at each result's ``phi`` (one color per method, see
+    :data:`~lecture_lib.plotting.METHOD_COLORS`), the right panel its ``errors`` per
+    iteration, and the readout lists status, iterations and final error.
+
+    Parameters
+    ----------
+    chain : PlanarArm, optional
+        Default: the planar 3-link arm ``planar_arm([1.0, 0.8, 0.6])``.
+    goal_x, goal_y : float
+        The starting goal, inside the sliders' range (±1.1 × the reach).
+    methods : sequence of str, optional
+        Default: every method the chain allows ("inverse" only for a square J).
+    phi0 : array_like, shape (M,), optional
+        The common start pose. Default: 0.4 rad at every joint (a bent arm, not singular).
+    tol, max_iter
+        As for :func:`~lecture_lib.ik.solve_ik`.
+
+    Returns
+    -------
+    Demo
+        ``artists["arms"][method]`` (what ``draw_chain`` made), ``artists["curves"][method]``
+        (a Line2D of the errors) and ``artists["goal"]``; ``state["results"][method]`` is the
+        :class:`~lecture_lib.ik.IKResult`.
+    """
+    arm = check_chain(planar_arm([1.0, 0.8, 0.6]) if chain is None else chain, 2)
+    names = _planar_methods(arm, None) if methods is None else list(methods)
+    start = pose(arm, phi0, name="phi0")
+    lim = 1.1 * analysis.reach(arm)
+    controls = goal_sliders([goal_x, goal_y], -lim, lim, css="goal-{}",
+                            description="goal {}")
+
+    fig, (ax_arm, ax_err) = plotting.new_figure(1, 2, figsize=(9.0, 4.0),
+                                                gridspec_kw={"width_ratios": [1.0, 1.1]})
+    ax_arm.set(aspect="equal", xlim=(-lim, lim), ylim=(-lim, lim))
+    ax_arm.set_title("solutions from the same start", fontsize="medium")
+    plotting.draw_workspace(ax_arm, arm, inner=False, color="0.7", linestyle="--",
+                            linewidth=1.0)
+    plotting.draw_chain(ax_arm, arm, start, color="0.75", linewidth=2.0, label="start Φ₀",
+                        tip=False, zorder=2)
+    # widest first, so arms that reach the same pose show as nested stripes
+    arms = {m: plotting.draw_chain(ax_arm, arm, start, color=plotting.METHOD_COLORS[m],
+                                   linewidth=8.0 - 5.0 * i / max(len(names) - 1, 1),
+                                   label=m, tip=False, zorder=3 + 0.01 * i)
+            for i, m in enumerate(names)}
+    goal_marker = plotting.draw_points(ax_arm, [goal_x, goal_y], marker="*", markersize=14,
+                                       color="C3", label="goal g", zorder=5)
+    ax_arm.legend(fontsize="x-small", loc="lower left")
+    curves = plotting.draw_convergence(ax_err, {m: [1.0] for m in names}, tol=tol)
+    ax_err.set_title("error per iteration", fontsize="medium")
+    ax_err.set_ylim(1e-12, 10 * lim)
+    fig.tight_layout()
+
+    def update(**values: float) -> View:
+        goal = _goal(values)
+        plotting.update_points(goal_marker, goal)
+        results = {m: solve_ik(arm, goal, phi0=start, method=m, tol=tol, max_iter=max_iter)
+                   for m in names}
+        for m, r in results.items():
+            plotting.update_chain(arms[m], arm, r.phi)
+        plotting.update_convergence(curves, {m: r.errors for m, r in results.items()})
+        longest = max(r.iterations for r in results.values())
+        ax_err.set_xlim(-0.5, max(longest, 1) + 0.5)
+        rows = "".join(
+            f"<tr><td style='color:{to_hex(plotting.METHOD_COLORS[m])}'><b>{m}</b></td>"
+            f"<td>{r.status}</td><td>{r.iterations}</td><td>{r.error:.1e}</td></tr>"
+            for m, r in results.items())
+        return (f"g = ({goal[0]:.2f}, {goal[1]:.2f})<table><tr><th>method</th>"
+                f"<th>status</th><th>iterations</th><th>|g − e|</th></tr>{rows}</table>",
+                {"goal": goal, "results": results,
+                 "phi": {m: r.phi for m, r in results.items()}})
+
+    return Demo(fig, {"arms": arms, "curves": curves, "goal": goal_marker}, controls, update,
+                title="ik_methods_demo")
+
+
+def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
+                method: str = "dls", max_iter: int = 50,
+                title: str = "the arm follows the goal") -> Demo:
+    """Drag the goal in 3-D; the arm follows, solving IK from its last pose each time.
+
+    Each slider move runs ``solve_ik(chain, g, phi0=<the last solution>, method=method)``:
+    a warm start, so a small move of the goal takes a few iterations. The goal's trail and
+    the end effector are drawn with the arm.
+
+    Parameters
+    ----------
+    chain : Chain, optional
+        A spatial chain. Default: the Panda arm with its joint limits (:func:`~lecture_lib.
+        robots.panda`), starting from a bent "ready" pose.
+    phi : array_like, shape (M,), optional
+        The start pose; the goal sliders start at its end effector. Default: Φ = 0 moved
+        into the joint limits.
+    method : str
+        As for :func:`~lecture_lib.ik.solve_ik`.
+    max_iter : int
+
+    Returns
+    -------
+    Demo
+        Controls ``goal_x``, ``goal_y``, ``goal_z``; ``state``: ``result`` (the last
+        IKResult), ``phi``, ``e``, ``goal``.
+
+    Examples
+    --------
+    >>> demo = follow_demo()
+    >>> r = demo.set(goal_x=0.4).state["result"]
+    >>> r.status, bool(abs(demo.state["e"][0] - 0.4) < 1e-6)
+    ('converged', True)
+    """
+    from ..robots import panda
+
+    if chain is None:
+        chain = panda(limits=True)
+        phi = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785] if phi is None else phi
+    arm = check_chain(chain, 3)
+    start = analysis.rest_pose(arm) if phi is None else pose(arm, phi)
+    e0 = arm.end_effector(start)
+    fig, ax = chain_figure(arm, (5.0, 4.5))
+    ax.set_title(title)
+    artists: dict[str, Any] = {
+        "chain": plotting.draw_chain(ax, arm, start),
+        "goal": plotting.draw_points(ax, e0, marker="*", markersize=14, color="C2", zorder=5),
+        "trail": plotting.draw_points(ax, e0, connect=True, color="C2", linewidth=1,
+                                      alpha=0.6),
+    }
+    reach, base = analysis.reach(arm), analysis.base(arm)
+    controls = goal_sliders(np.round(e0, 2), np.round(base - reach, 2),
+                            np.round(base + reach, 2))
+    memory: dict[str, Any] = {"phi": start, "trail": [e0]}
+
+    def update(**values: float) -> View:
+        goal = _goal(values)
+        r = solve_ik(arm, goal, phi0=memory["phi"], method=method, max_iter=max_iter)
+        memory["phi"] = r.phi  # warm start for the next move
+        memory["trail"] = (memory["trail"] + [goal])[-200:]
+        plotting.update_chain(artists["chain"], arm, r.phi)
+        plotting.update_points(artists["goal"], goal)
+        plotting.update_points(artists["trail"], memory["trail"])
+        return (f"<code>{r.method}: {r.status} in {r.iterations} iterations, "
+                f"|g − e| = {r.error:.1e}; e = {vector_text(r.e)}</code>",
+                {"result": r, "phi": r.phi, "e": r.e, "goal": goal})
+
+    return Demo(fig, artists, controls, update, title=title)
