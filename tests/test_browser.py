@@ -251,7 +251,7 @@ def test_rise_presents_the_notebook(page, lab, tmp_path):
 
 def test_static_deck_offline_next_slide(browser, tmp_path):
     """A deck opened from file:// loads only local files, typesets math, and advances."""
-    from lecture_lib import slides
+    from lecture_lib.course import slides
 
     (deck,) = slides.build([NOTEBOOKS / "06_jacobian_ik.ipynb"], tmp_path / "slides")
     context = browser.new_context(viewport={"width": 1280, "height": 800})

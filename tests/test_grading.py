@@ -10,10 +10,11 @@ import nbformat
 import numpy as np
 import pytest
 
-from lecture_lib.grade import default_tests, identify, load_tests
+from lecture_lib.course.grade import default_tests, identify, load_tests
+from lecture_lib.course.harness import MARKER, judge_record, run_tests
 from lecture_lib.grading import EXERCISES, TASKS, check, evaluate, get_task, recording
-from lecture_lib.grading.core import CheckTimeout, as_answer, time_limit
-from lecture_lib.grading.harness import MARKER, judge_record, run_tests
+from lecture_lib.grading.compare import as_answer
+from lecture_lib.grading.running import CheckTimeout, time_limit
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ROOT / "exercises" / "source"
@@ -33,7 +34,7 @@ def namespace_of(path: Path) -> dict:
 
 
 def hidden_seed(exercise: str, name: str) -> int:
-    code = load_tests(exercise)[name]
+    code = load_tests(exercise, SOURCES)[name]
     return int(re.search(r"seed=(\d+)", code).group(1))
 
 
@@ -316,7 +317,7 @@ def test_recording_and_raising_for_nbgrader(monkeypatch):
 def test_harness_reports_checks_and_missing_functions(capsys):
     ns = namespace_of(SOURCES / "03_arm_2d.ipynb")
     capsys.readouterr()
-    entry = run_tests("fk_2d", load_tests("03_arm_2d")["fk_2d"], ns)
+    entry = run_tests("fk_2d", load_tests("03_arm_2d", SOURCES)["fk_2d"], ns)
     assert entry["error"] == "" and [r["hidden"] for r in entry["runs"]] == [False, True]
     assert entry["runs"][1]["seed"] == hidden_seed("03_arm_2d", "fk_2d")
     assert all(judge_record(run).passed for run in entry["runs"])
@@ -334,5 +335,6 @@ def test_identify_and_default_tests():
     assert identify("notes.ipynb", {"metadata": {}}) is None
     code = default_tests("fk_2d", 7)
     assert 'check("fk_2d", fk_2d, hidden=True, seed=7)' in code and "BEGIN HIDDEN" in code
-    codes = load_tests("03_arm_2d", source_dir=Path("/nonexistent"))
-    assert set(codes) == {"fk_2d", "jacobian_2d"}
+    assert set(load_tests("03_arm_2d", SOURCES)) == {"fk_2d", "jacobian_2d"}
+    with pytest.raises(FileNotFoundError, match="--source /nonexistent"):
+        load_tests("03_arm_2d", source_dir=Path("/nonexistent"))

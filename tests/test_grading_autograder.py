@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from lecture_lib.grade import summary
+from lecture_lib.course.grade import summary
 from lecture_lib.grading import EXERCISES
 
 pytestmark = pytest.mark.slow

@@ -7,12 +7,18 @@ from pathlib import Path
 import nbformat
 import pytest
 
+from lecture_lib.course.release import main, release, strip_source, student_version, to_text
 from lecture_lib.grading import EXERCISES, get_task
-from lecture_lib.release import main, release, strip_source, student_version, to_text
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted((ROOT / "exercises" / "source").glob("*.ipynb"))
 RELEASED = sorted((ROOT / "exercises").glob("*.ipynb"))
+
+
+@pytest.fixture(autouse=True)
+def at_the_course_root(monkeypatch):
+    """release() and main() without --source find ./exercises/source: run them at the root."""
+    monkeypatch.chdir(ROOT)
 
 
 def test_one_source_and_one_student_notebook_per_exercise():

@@ -15,7 +15,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from lecture_lib import slides
+from lecture_lib.course import slides
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))

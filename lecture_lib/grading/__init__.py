@@ -8,28 +8,17 @@ case failed, its inputs, expected vs got, and a hint that names the likely mista
     from lecture_lib.grading import check
     check("jacobian_2d", jacobian_2d)
 
-The autograder (``python -m lecture_lib.grade``) runs the same checks, plus hidden ones.
+It needs numpy only. The parts, by concern: ``tasks`` (what a task and a case are),
+``catalog`` (every exercise module's ``TASKS``), ``running`` (calling the student's function
+with a time limit), ``compare`` (answers, shapes, tolerances), ``formatting`` and
+``feedback`` (the messages), ``checking`` (``check`` itself). The autograder
+(``lecture_lib.course``, ``ik-grade``) runs the same checks, plus hidden ones.
 """
 
-from . import arm_2d, beyond_inverse, finite_differences, ik_loop, jacobian_3d, scalar_descent
-from .core import (
-    TASKS,
-    Case,
-    CheckResult,
-    Named,
-    Task,
-    check,
-    evaluate,
-    get_task,
-    recording,
-)
-
-#: Exercise id -> its tasks, in the order the notebook asks for them.
-EXERCISES = {
-    module.EXERCISE: [t for t in TASKS.values() if t.exercise == module.EXERCISE]
-    for module in (finite_differences, scalar_descent, arm_2d, jacobian_3d, ik_loop,
-                   beyond_inverse)
-}
+from .catalog import EXERCISES, TASKS, get_task
+from .checking import check, evaluate, recording
+from .feedback import CheckResult
+from .tasks import Case, Named, Task
 
 __all__ = ["EXERCISES", "TASKS", "Case", "CheckResult", "Named", "Task", "check", "evaluate",
            "get_task", "recording"]

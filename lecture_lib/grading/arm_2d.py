@@ -5,32 +5,34 @@ from __future__ import annotations
 import numpy as np
 
 from ..chain import planar_arm
-from .core import Case, Task, register
+from .tasks import Case, FloatArray, Task, case_label
 
 EXERCISE = "03_arm_2d"
 
 
-def _fk(phi, lengths):
+def _fk(phi: FloatArray, lengths: list[float]) -> FloatArray:
     """e for the mistakes, written out: angles add along the chain."""
     (l1, l2), (p1, p2) = lengths, phi
     return np.array([l1 * np.cos(p1) + l2 * np.cos(p1 + p2),
                      l1 * np.sin(p1) + l2 * np.sin(p1 + p2)])
 
 
-def _poses(rng, hidden):
-    fixed = [([0.0, 0.0], [1.0, 1.0], "the arm stretched along x"),
-             ([0.0, np.pi / 2], [1.0, 1.0], "the elbow bent 90°"),
-             ([0.3, 0.9], [1.0, 1.0], ""),
-             ([2.0, -1.2], [1.5, 0.7], "")]
+def _poses(rng: np.random.Generator,
+           hidden: bool) -> list[tuple[str, FloatArray, list[float], str]]:
+    fixed: list[tuple[list[float], list[float], str]] = [
+        ([0.0, 0.0], [1.0, 1.0], "the arm stretched along x"),
+        ([0.0, np.pi / 2], [1.0, 1.0], "the elbow bent 90°"),
+        ([0.3, 0.9], [1.0, 1.0], ""),
+        ([2.0, -1.2], [1.5, 0.7], "")]
     for _ in range(12 if hidden else 4):
         fixed.append((np.round(rng.uniform(-np.pi, np.pi, 2), 3).tolist(),
                       np.round(rng.uniform(0.5, 2.0, 2), 2).tolist(), ""))
-    return [(f"fixed case {i + 1}" if i < 4 else f"random case {i - 3}", np.array(phi),
+    return [(case_label(i, 4), np.array(phi),
              list(lengths), about) for i, (phi, lengths, about) in enumerate(fixed)]
 
 
-def fk_cases(rng, hidden):
-    cases = []
+def fk_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for label, phi, lengths, about in _poses(rng, hidden):
         (l1, l2), (p1, p2) = lengths, phi
         mistakes = {
@@ -49,8 +51,8 @@ def fk_cases(rng, hidden):
     return cases
 
 
-def jacobian_cases(rng, hidden):
-    cases = []
+def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for label, phi, lengths, about in _poses(rng, hidden):
         J = planar_arm(lengths).jacobian(phi)
         (l1, l2), (p1, p2) = lengths, phi
@@ -78,17 +80,20 @@ def jacobian_cases(rng, hidden):
     return cases
 
 
-FK = register(Task(
+FK = Task(
     name="fk_2d", exercise=EXERCISE,
     title="e = f(Φ) for the two-link arm",
     weight=1.0, timeout=2.0, make_cases=fk_cases, rtol=1e-7, atol=1e-9,
     hint="e_x = l1 cos φ1 + l2 cos(φ1 + φ2), e_y = l1 sin φ1 + l2 sin(φ1 + φ2).",
-    returns="an ndarray of shape (2,)"))
+    returns="an ndarray of shape (2,)")
 
-JACOBIAN = register(Task(
+JACOBIAN = Task(
     name="jacobian_2d", exercise=EXERCISE,
     title="J(e, Φ) for the two-link arm",
     weight=2.0, timeout=2.0, make_cases=jacobian_cases, rtol=1e-7, atol=1e-9,
     hint="differentiate e_x and e_y by φ1 (column 0) and by φ2 (column 1); "
          "d/dφ1 of cos(φ1 + φ2) is -sin(φ1 + φ2).",
-    returns="an ndarray of shape (2, 2)"))
+    returns="an ndarray of shape (2, 2)")
+
+#: The tasks of this exercise, in the order the notebook asks for them.
+TASKS = (FK, JACOBIAN)

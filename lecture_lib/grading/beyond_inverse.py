@@ -7,43 +7,50 @@ import numpy as np
 
 from ..chain import Chain, Hinge, Slider, planar_arm
 from ..ik import step_dls, step_transpose
-from .core import Case, Task, register
+from .tasks import Case, FloatArray, Task, case_label
+
+#: (J, Δe, λ, about): one linear system for a step rule.
+System = tuple[FloatArray, FloatArray, float, str]
 
 EXERCISE = "06_beyond_inverse"
 
 
-def _reference(J, de, damping):
+def _reference(J: FloatArray, de: FloatArray, damping: float) -> FloatArray:
     """The library's step rule: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe."""
-    return step_dls(J[None], de[None], np.array([float(damping)]))[0]
+    dphi: FloatArray = step_dls(J[None], de[None], np.array([float(damping)]))[0]
+    return dphi
 
 
-def _transpose_reference(J, de):
+def _transpose_reference(J: FloatArray, de: FloatArray) -> FloatArray:
     """The library's step rule: ΔΦ = α Jᵀ Δe with the best α (0 when J Jᵀ Δe = 0)."""
-    return step_transpose(J[None], de[None])[0]
+    dphi: FloatArray = step_transpose(J[None], de[None])[0]
+    return dphi
 
 
-def _systems(rng, hidden):
+def _systems(rng: np.random.Generator, hidden: bool) -> list[System]:
     arm2, arm3 = planar_arm([1.0, 1.0]), planar_arm([1.0, 0.8, 0.5])
     spatial = Chain([Hinge(axis=(0, 0, 1)), Hinge(offset=(0, 0, 0.5), axis=(0, 1, 0)),
                      Hinge(offset=(1, 0, 0), axis=(0, 1, 0)),
                      Slider(offset=(0.5, 0, 0), axis=(1, 0, 0))],
                     tip=(0.2, 0, 0))
-    out = [(arm2.jacobian([0.3, 0.9]), [0.1, -0.2], 0.1, "the 2-link arm, square J"),
-           (arm2.jacobian([0.4, 0.0]), [0.0, 0.3], 0.1,
-            "the arm stretched: J is singular, J⁻¹ does not exist"),
-           (arm3.jacobian([0.2, 0.5, -0.4]), [0.2, 0.1], 0.05, "3 joints, 2 DOFs: J is 2×3"),
-           (spatial.jacobian([0.1, 0.4, -0.3, 0.2]), [0.05, -0.1, 0.2], 0.2,
-            "a 3-D chain, J is 3×4")]
+    out: list[System] = [
+        (arm2.jacobian([0.3, 0.9]), np.array([0.1, -0.2]), 0.1, "the 2-link arm, square J"),
+        (arm2.jacobian([0.4, 0.0]), np.array([0.0, 0.3]), 0.1,
+         "the arm stretched: J is singular, J⁻¹ does not exist"),
+        (arm3.jacobian([0.2, 0.5, -0.4]), np.array([0.2, 0.1]), 0.05,
+         "3 joints, 2 DOFs: J is 2×3"),
+        (spatial.jacobian([0.1, 0.4, -0.3, 0.2]), np.array([0.05, -0.1, 0.2]), 0.2,
+         "a 3-D chain, J is 3×4")]
     for _ in range(10 if hidden else 4):
-        chain = arm3 if rng.random() < 0.5 else spatial
+        chain: Chain = arm3 if rng.random() < 0.5 else spatial
         phi = np.round(chain.sample_phi(rng), 3)
         out.append((chain.jacobian(phi), np.round(rng.normal(scale=0.3, size=chain.e_size), 3),
                     round(float(10 ** rng.uniform(-2, 0)), 3), ""))
     return out
 
 
-def dls_cases(rng, hidden):
-    cases = []
+def dls_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for i, (J, de, damping, about) in enumerate(_systems(rng, hidden)):
         J, de = np.round(np.asarray(J, dtype=float), 6), np.asarray(de, dtype=float)
         N = J.shape[0]
@@ -61,18 +68,17 @@ def dls_cases(rng, hidden):
             "wrong sign: ΔΦ should move e toward the goal, Δe = β (g - e).":
                 -_reference(J, de, damping),
         }
-        label = f"fixed case {i + 1}" if i < 4 else f"random case {i - 3}"
-        cases.append(Case(label, {"J": J, "de": de, "damping": damping},
+        cases.append(Case(case_label(i, 4), {"J": J, "de": de, "damping": damping},
                           _reference(J, de, damping), mistakes, about))
     return cases
 
 
-def transpose_cases(rng, hidden):
+def transpose_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
     systems = _systems(rng, hidden)
     arm2 = planar_arm([1.0, 1.0])
     systems.insert(2, (arm2.jacobian([0.0, 0.0]), np.array([0.3, 0.0]), 0.0,
                        "stretched along x, Δe along the arm: Jᵀ Δe = 0"))
-    cases = []
+    cases: list[Case] = []
     for i, (J, de, _, about) in enumerate(systems):
         J, de = np.round(np.asarray(J, dtype=float), 6), np.round(np.asarray(de, dtype=float), 6)
         g = J.T @ de
@@ -86,24 +92,26 @@ def transpose_cases(rng, hidden):
             "that is the pseudo-inverse step J⁺ Δe; this task asks for the transpose step.":
                 np.linalg.pinv(J) @ de,
         }
-        label = f"fixed case {i + 1}" if i < 5 else f"random case {i - 4}"
-        cases.append(Case(label, {"J": J, "de": de}, _transpose_reference(J, de), mistakes,
-                          about))
+        cases.append(Case(case_label(i, 5), {"J": J, "de": de}, _transpose_reference(J, de),
+                          mistakes, about))
     return cases
 
 
-TRANSPOSE = register(Task(
+TRANSPOSE = Task(
     name="transpose_step", exercise=EXERCISE,
     title="the transpose step ΔΦ = α Jᵀ Δe, no inverse at all",
     weight=1.0, timeout=2.0, make_cases=transpose_cases, rtol=1e-7, atol=1e-9,
     hint="g = J.T @ de; v = J @ g; α = (de @ v) / (v @ v), or 0 when v @ v is 0; "
          "return α * g.",
-    returns="an ndarray of shape (M,)"))
+    returns="an ndarray of shape (M,)")
 
-DLS = register(Task(
+DLS = Task(
     name="dls_step", exercise=EXERCISE,
     title="the damped least squares step ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe",
     weight=2.0, timeout=2.0, make_cases=dls_cases, rtol=1e-7, atol=1e-9,
     hint="ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe: build A = J @ J.T + damping**2 * np.eye(N), "
          "then J.T @ np.linalg.solve(A, de).",
-    returns="an ndarray of shape (M,)"))
+    returns="an ndarray of shape (M,)")
+
+#: The tasks of this exercise, in the order the notebook asks for them.
+TASKS = (TRANSPOSE, DLS)

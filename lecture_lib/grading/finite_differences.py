@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..derivatives import derivative
-from .core import Case, Named, Task, register
+from .tasks import Case, Named, Task, case_label
 
 EXERCISE = "01_finite_differences"
 
@@ -18,7 +18,7 @@ FUNCTIONS = (
 )
 
 
-def _inputs(rng, hidden):
+def _inputs(rng: np.random.Generator, hidden: bool) -> list[tuple[Named, float, float, str]]:
     """(f, x, h, about) for the fixed cases, then seeded random ones."""
     fixed = [
         (FUNCTIONS[0], 3.0, 0.1, "the lecture's example, f(x) = x**2 at x = 3"),
@@ -32,14 +32,10 @@ def _inputs(rng, hidden):
     return fixed
 
 
-def _label(i, n_fixed=3):
-    return f"fixed case {i + 1}" if i < n_fixed else f"random case {i - n_fixed + 1}"
-
-
-def forward_cases(rng, hidden):
-    cases = []
+def forward_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for i, (f, x, h, about) in enumerate(_inputs(rng, hidden)):
-        fx, fxh, fxmh = f(x), f(x + h), f(x - h)
+        fx, fxh = f(x), f(x + h)
         mistakes = {
             "that is the central difference (f(x + h) - f(x - h)) / 2h; the forward one is "
             "(f(x + h) - f(x)) / h.": derivative(f, x, h=h, method="central"),
@@ -50,14 +46,13 @@ def forward_cases(rng, hidden):
             "divide by h, not 2h: only the central difference spans 2h.": (fxh - fx) / (2 * h),
             "Python reads `/ 2 * h` as `(... / 2) * h`: write `/ h`.": (fxh - fx) / 2 * h,
         }
-        del fxmh
-        cases.append(Case(_label(i), {"f": f, "x": x, "h": h},
+        cases.append(Case(case_label(i, 3), {"f": f, "x": x, "h": h},
                           derivative(f, x, h=h, method="forward"), mistakes, about))
     return cases
 
 
-def central_cases(rng, hidden):
-    cases = []
+def central_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for i, (f, x, h, about) in enumerate(_inputs(rng, hidden)):
         fxh, fxmh = f(x + h), f(x - h)
         mistakes = {
@@ -71,22 +66,25 @@ def central_cases(rng, hidden):
             "wrong sign: it is f(x + h) - f(x - h), the value at x + h first.":
                 (fxmh - fxh) / (2 * h),
         }
-        cases.append(Case(_label(i), {"f": f, "x": x, "h": h},
+        cases.append(Case(case_label(i, 3), {"f": f, "x": x, "h": h},
                           derivative(f, x, h=h, method="central"), mistakes, about))
     return cases
 
 
-FORWARD = register(Task(
+FORWARD = Task(
     name="forward_difference", exercise=EXERCISE,
     title="the forward difference (f(x + h) - f(x)) / h",
     weight=1.0, timeout=2.0, make_cases=forward_cases, rtol=1e-7, atol=1e-9,
     hint="the forward difference is (f(x + h) - f(x)) / h: evaluate f twice, subtract, "
          "divide by h.",
-    returns="a float"))
+    returns="a float")
 
-CENTRAL = register(Task(
+CENTRAL = Task(
     name="central_difference", exercise=EXERCISE,
     title="the central difference (f(x + h) - f(x - h)) / 2h",
     weight=1.0, timeout=2.0, make_cases=central_cases, rtol=1e-7, atol=1e-9,
     hint="the central difference is (f(x + h) - f(x - h)) / (2 h).",
-    returns="a float"))
+    returns="a float")
+
+#: The tasks of this exercise, in the order the notebook asks for them.
+TASKS = (FORWARD, CENTRAL)

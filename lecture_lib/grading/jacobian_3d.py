@@ -2,38 +2,52 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from ..chain import Chain, Hinge
 from ..transforms import rotation, transform_direction, transform_point, translation
-from .core import Case, Task, fmt, register
+from .formatting import fmt
+from .tasks import Case, FloatArray, Task, case_label
+
+#: ``parent_of(W, i)``: the world matrix a joint's offset and axis are taken in.
+ParentOf = Callable[[FloatArray, int], FloatArray]
 
 EXERCISE = "04_jacobian_3d"
 
 
-def _unit(rng):
+def _unit(rng: np.random.Generator) -> FloatArray:
     v = rng.normal(size=3)
-    return v / np.linalg.norm(v)
+    unit: FloatArray = v / np.linalg.norm(v)
+    return unit
 
 
-def _world(rng):
+def _world(rng: np.random.Generator) -> FloatArray:
     """A random rigid world matrix W_parent."""
     shift = translation(np.round(rng.uniform(-2, 2, 3), 2))
-    return shift @ rotation(_unit(rng), rng.uniform(-np.pi, np.pi))
+    W: FloatArray = shift @ rotation(_unit(rng), rng.uniform(-np.pi, np.pi))
+    return W
 
 
-def pivot_cases(rng, hidden):
-    fixed = [(np.eye(4), [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], "W_parent = I: nothing moves"),
-             (translation((1.0, 2.0, 3.0)), [1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
-              "a pure translation moves r but not a"),
-             (translation((0.5, 0.0, 0.0)) @ rotation((0, 0, 1), np.pi / 2), [1.0, 0.0, 0.0],
-              [1.0, 0.0, 0.0], "a quarter turn about z, then a shift")]
+def _vec3(v: FloatArray) -> tuple[float, float, float]:
+    x, y, z = (float(c) for c in v)
+    return x, y, z
+
+
+def pivot_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    fixed: list[tuple[FloatArray, list[float], list[float], str]] = [
+        (np.eye(4), [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], "W_parent = I: nothing moves"),
+        (translation((1.0, 2.0, 3.0)), [1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+         "a pure translation moves r but not a"),
+        (translation((0.5, 0.0, 0.0)) @ rotation((0, 0, 1), np.pi / 2), [1.0, 0.0, 0.0],
+         [1.0, 0.0, 0.0], "a quarter turn about z, then a shift")]
     for _ in range(12 if hidden else 4):
         fixed.append((_world(rng), np.round(rng.uniform(-1, 1, 3), 2).tolist(),
                       np.round(_unit(rng), 3).tolist(), ""))
-    cases = []
-    for i, (W, r, a, about) in enumerate(fixed):
-        a = (np.asarray(a) / np.linalg.norm(a)).tolist()
+    cases: list[Case] = []
+    for i, (W, r, unscaled, about) in enumerate(fixed):
+        a = (np.asarray(unscaled) / np.linalg.norm(unscaled)).tolist()
         R, t = W[:3, :3], W[:3, 3]
         r_w, a_w = transform_point(W, r), transform_direction(W, a)
         mistakes = {
@@ -45,21 +59,20 @@ def pivot_cases(rng, hidden):
             "use W_parent · v, not its transpose.": np.array([R.T @ r + t, R.T @ a]),
             "transform both by W_parent: the results are in world space.": np.array([r, a]),
         }
-        label = f"fixed case {i + 1}" if i < 3 else f"random case {i - 2}"
-        cases.append(Case(label, {"W_parent": W, "offset": r, "axis": a},
+        cases.append(Case(case_label(i, 3), {"W_parent": W, "offset": r, "axis": a},
                           np.array([r_w, a_w]), mistakes, about,
                           shown=f"W_parent = {fmt(np.round(W, 4))}, "
                                 f"offset = {fmt(np.array(r))}, axis = {fmt(np.array(a))}"))
     return cases
 
 
-def _pivot_compare(got, case):
+def _pivot_compare(got: FloatArray, case: Case) -> str | None:
     if got.shape == (2, 4):
         return "return 3-vectors: drop the homogeneous w component, v[:3]."
     return None
 
 
-def _chains(rng, hidden):
+def _chains(rng: np.random.Generator, hidden: bool) -> list[tuple[Chain, FloatArray, str]]:
     zyz = Chain([Hinge(offset=(0, 0, 0), axis=(0, 0, 1)), Hinge(offset=(1, 0, 0), axis=(0, 1, 0)),
                  Hinge(offset=(1, 0, 0), axis=(0, 0, 1))], tip=(0.5, 0, 0))
     flat = Chain([Hinge(offset=(0, 0, 0), axis=(0, 0, 1)), Hinge(offset=(1, 0, 0), axis=(0, 0, 1))],
@@ -68,14 +81,15 @@ def _chains(rng, hidden):
              (flat, np.array([0.0, 0.0]), "the planar arm in 3-D, stretched")]
     for _ in range(10 if hidden else 4):
         M = int(rng.integers(2, 6))
-        joints = [Hinge(offset=np.round(rng.uniform(-1, 1, 3), 2) if i else (0, 0, 0),
-                        axis=np.round(_unit(rng), 3)) for i in range(M)]
+        joints = [Hinge(offset=_vec3(np.round(rng.uniform(-1, 1, 3), 2)) if i else (0, 0, 0),
+                        axis=_vec3(np.round(_unit(rng), 3))) for i in range(M)]
         fixed.append((Chain(joints, tip=np.round(rng.uniform(-1, 1, 3), 2)),
                       np.round(rng.uniform(-np.pi, np.pi, M), 3), ""))
     return fixed
 
 
-def _columns(chain, phi, parent_of, point_w=1.0, axis_w=0.0, sign=1.0, lever=True):
+def _columns(chain: Chain, phi: FloatArray, parent_of: ParentOf, point_w: float = 1.0,
+             axis_w: float = 0.0, sign: float = 1.0, lever: bool = True) -> FloatArray:
     """Jacobian columns built with a possibly wrong choice of frame, for the mistakes."""
     W = chain.world_matrices(phi)
     e = chain.end_effector(phi)
@@ -86,15 +100,17 @@ def _columns(chain, phi, parent_of, point_w=1.0, axis_w=0.0, sign=1.0, lever=Tru
         a_w = P[:3, :3] @ np.asarray(joint.axis) + axis_w * P[:3, 3]
         arm = e - r_w if lever else e
         cols.append(sign * np.cross(a_w, arm))
-    return np.array(cols).T
+    J: FloatArray = np.array(cols).T
+    return J
 
 
-def _parent(W, i):
-    return np.eye(4) if i == 0 else W[i - 1]
+def _parent(W: FloatArray, i: int) -> FloatArray:
+    P: FloatArray = np.eye(4) if i == 0 else W[i - 1]
+    return P
 
 
-def jacobian_cases(rng, hidden):
-    cases = []
+def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    cases: list[Case] = []
     for i, (chain, phi, about) in enumerate(_chains(rng, hidden)):
         J = chain.jacobian(phi)
         mistakes = {
@@ -121,22 +137,25 @@ def jacobian_cases(rng, hidden):
                  f"{fmt(np.array([j.offset for j in chain.joints]))}, axes = "
                  f"{fmt(np.array([j.axis for j in chain.joints]))}, tip = {fmt(chain.tip)}; "
                  f"phi = {fmt(phi)}")
-        label = f"fixed case {i + 1}" if i < 2 else f"random case {i - 1}"
-        cases.append(Case(label, {"chain": chain, "phi": phi}, J, mistakes, about, shown=shown))
+        cases.append(Case(case_label(i, 2), {"chain": chain, "phi": phi}, J, mistakes, about,
+                          shown=shown))
     return cases
 
 
-PIVOT = register(Task(
+PIVOT = Task(
     name="pivot_and_axis", exercise=EXERCISE,
     title="r'ᵢ = W_parent · rᵢ (w = 1) and a'ᵢ = W_parent · aᵢ (w = 0)",
     weight=1.0, timeout=2.0, make_cases=pivot_cases, rtol=1e-7, atol=1e-9,
     hint="append w = 1 to the offset and w = 0 to the axis, multiply by W_parent, keep [:3].",
-    compare=_pivot_compare, returns="a tuple (r', a') of two 3-vectors"))
+    compare=_pivot_compare, returns="a tuple (r', a') of two 3-vectors")
 
-JACOBIAN = register(Task(
+JACOBIAN = Task(
     name="jacobian_3d", exercise=EXERCISE,
     title="J, one column a'ᵢ × (e - r'ᵢ) per hinge",
     weight=2.0, timeout=3.0, make_cases=jacobian_cases, rtol=1e-7, atol=1e-9,
     hint="for each joint i: W_parent = I (i = 0) or W[i - 1]; r' and a' from it; "
          "column i = np.cross(a', e - r').",
-    returns="an ndarray of shape (3, M)"))
+    returns="an ndarray of shape (3, M)")
+
+#: The tasks of this exercise, in the order the notebook asks for them.
+TASKS = (PIVOT, JACOBIAN)

@@ -1,0 +1,13 @@
+"""The instructor's tools, apart from the library and from what students run.
+
+- ``lecture_lib.course.grade``: the autograder (``ik-grade``, Gradescope JSON and CSV);
+- ``lecture_lib.course.release``: the student notebooks from the instructor sources
+  (``ik-release``);
+- ``lecture_lib.course.slides``: offline reveal.js decks of the notebooks (``ik-slides``);
+- ``lecture_lib.course.harness``: what the autograder runs inside a submission's kernel.
+
+They need the ``course`` extra (nbformat, nbclient, nbconvert, ...): ``pip install
+"ik-course[course]"``. They find the course's folders from their command-line options or
+from the current folder (run them at the course root), never from where they are installed.
+Importing this package imports none of them.
+"""
