@@ -12,19 +12,19 @@ Still figures (``new_figure``, ``picture``) live in :mod:`lecture_lib.plotting`.
 
 - :mod:`~lecture_lib.widgets.base`: sliders with CSS classes, the Demo, readouts;
 - :mod:`~lecture_lib.widgets.scalar`: ``secant_demo``, ``descent_demo``, ``velocity_demo``;
-- :mod:`~lecture_lib.widgets.chains`: ``fk_demo``, ``jacobian_demo``, ``jacobian3d_demo``;
+- :mod:`~lecture_lib.widgets.chains`: ``fk_demo``, ``jacobian_demo``, ``jacobian3d_demo``
+  (built by :func:`~lecture_lib.widgets.chains.chain_demo`);
 - :mod:`~lecture_lib.widgets.solvers`: ``ik_demo``, ``ik_methods_demo``, ``follow_demo``.
 """
 
 from .base import Demo, View, css_class, int_slider, slider, toggle
-from .chains import chain_demo, fk_demo, jacobian3d_demo, jacobian_demo, joint_sliders
+from .chains import fk_demo, jacobian3d_demo, jacobian_demo, joint_sliders
 from .scalar import descent_demo, secant_demo, velocity_demo
 from .solvers import follow_demo, goal_sliders, ik_demo, ik_methods_demo
 
 __all__ = [
     "Demo",
     "View",
-    "chain_demo",
     "css_class",
     "descent_demo",
     "fk_demo",
