@@ -9,7 +9,7 @@ identity). The end effector is the point ``tip`` in the last joint's frame:
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple, TypeAlias, TypeVar, cast
 
@@ -26,7 +26,7 @@ from ._validation import (
     unit_vector,
 )
 from .derivatives import numerical_jacobian as _numerical_jacobian
-from .transforms import skew
+from .transforms import as_rotation, rotation, skew, translation
 
 _EYE3 = np.eye(3)
 
@@ -45,6 +45,7 @@ class Kinematics(NamedTuple):
     pivots: FloatArray  #: r'ᵢ, every joint's pivot in world space, (M, 3) or (B, M, 3)
     axes: FloatArray  #: a'ᵢ, every joint's axis in world space, (M, 3) or (B, M, 3)
     e: FloatArray  #: the end effector in world space, (3,) or (B, 3)
+    rotation: FloatArray  #: the end effector's orientation R_e in world space, (3, 3) or (B, 3, 3)
 
 
 def _check_limits(limits: object) -> tuple[float, float] | None:
@@ -131,7 +132,8 @@ class Chain:
     #: Number of end-effector components e has (3 for a spatial chain).
     e_size: int = 3
 
-    def __init__(self, joints: Sequence[Joint] | Joint, tip: ArrayLike = (0.0, 0.0, 0.0)):
+    def __init__(self, joints: Sequence[Joint] | Joint, tip: ArrayLike = (0.0, 0.0, 0.0),
+                 tip_rotation: ArrayLike | None = None):
         if isinstance(joints, _Joint):
             joints = (joints,)
         if isinstance(joints, (str, bytes)) or not isinstance(joints, Iterable):
@@ -144,6 +146,8 @@ class Chain:
                 raise TypeError(f"joints[{i}] must be a Hinge or a Slider, got {joint!r}")
         self.joints: tuple[Joint, ...] = joints
         self.tip: FloatArray = _frozen(as_vector("tip", tip, 3))
+        self.tip_rotation: FloatArray = _frozen(
+            _EYE3.copy() if tip_rotation is None else as_rotation("tip_rotation", tip_rotation))
         self._offsets: FloatArray = np.array([j.offset for j in joints], dtype=float)
         self._axes: FloatArray = np.array([j.axis for j in joints], dtype=float)
         self._is_hinge: NDArray[np.bool_] = _frozen(
@@ -165,9 +169,91 @@ class Chain:
         inner = max(0.0, 2.0 * float(self._segments.max()) - float(self._segments.sum()))
         self._shell = (inner if not self._has_slider else 0.0, outer)
 
+    @classmethod
+    def from_dh(cls, table: Sequence[Mapping[str, object]], convention: str = "standard",
+                limits: Sequence[object] | None = None, tip: ArrayLike | None = None) -> Chain:
+        """A chain from a Denavit-Hartenberg table, written the lecture's way.
+
+        Each row is one joint: ``{"d": ..., "a": ..., "alpha": ..., "offset": ...,
+        "kind": "R" | "P", "theta": ..., "limits": (lo, hi)}``, every key optional (0, "R",
+        no limits). For a hinge ("R") the joint angle is θ = φ + offset; for a slider ("P")
+        the travel is d = φ + offset and ``theta`` is its fixed angle.
+
+        - ``"standard"`` DH: A_i = R_z(θᵢ) T_z(dᵢ) T_x(aᵢ) R_x(αᵢ); joint i turns about the
+          z axis of frame i − 1.
+        - ``"modified"`` (Craig) DH: A_i = R_x(αᵢ) T_x(aᵢ) R_z(θᵢ) T_z(dᵢ); joint i turns
+          about the z axis of frame i.
+
+        The chain has the same motion (the same FK for every φ): at φ = 0 every joint frame
+        is aligned with the world, so joint i is its pivot and axis there, as an offset rᵢ
+        from the joint before and an axis aᵢ; the end effector's orientation at φ = 0 is
+        kept as ``tip_rotation``.
+
+        Parameters
+        ----------
+        table : sequence of mappings
+        convention : {"standard", "modified"}
+        limits : sequence of (lower, upper) or None, optional
+            Per joint; overrides the rows' ``"limits"``.
+        tip : array_like, shape (3,) or (4, 4), optional
+            The end effector in the last DH frame: a point, or a 4x4 tool transform.
+
+        Examples
+        --------
+        >>> arm = Chain.from_dh([{"a": 1.0}, {"a": 1.0}])  # the lecture's 2-link arm
+        >>> np.round(arm.end_effector([0.0, np.pi / 2]), 12) + 0.0
+        array([1., 1., 0.])
+        """
+        convention = check_choice("convention", convention, ("standard", "modified"))
+        if isinstance(table, (str, bytes, Mapping)) or not isinstance(table, Sequence):
+            raise TypeError(f"table must be a sequence of DH rows (mappings), got {table!r}")
+        if not table:
+            raise ValueError("table must hold at least one DH row, got none")
+        if limits is not None and (not isinstance(limits, Sequence) or len(limits) != len(table)):
+            raise ValueError(f"limits must hold one (lower, upper) or None per DH row "
+                             f"({len(table)}), got {limits!r}")
+        F = np.eye(4)  # the DH frame before the current joint, at φ = 0
+        pivots, axes, kinds, lims = [], [], [], []
+        for i, row in enumerate(table):
+            if not isinstance(row, Mapping):
+                raise TypeError(f"table[{i}] must be a mapping of DH parameters, got {row!r}")
+            unknown = set(row) - {"d", "a", "alpha", "offset", "kind", "theta", "limits"}
+            if unknown:
+                raise ValueError(f"table[{i}] has unknown DH keys {sorted(unknown)}; expected "
+                                 f"d, a, alpha, offset, kind, theta, limits")
+            value = {k: as_float(f"table[{i}][{k!r}]", row.get(k, 0.0))
+                     for k in ("d", "a", "alpha", "offset", "theta")}
+            kind = check_choice(f"table[{i}]['kind']", row.get("kind", "R"), ("R", "P"))
+            theta = value["offset"] if kind == "R" else value["theta"]
+            d = value["d"] if kind == "R" else value["offset"]
+            if convention == "modified":
+                F = F @ rotation((1, 0, 0), value["alpha"]) @ translation((value["a"], 0, 0))
+            pivots.append(F[:3, 3].copy())
+            axes.append(F[:3, 2].copy())
+            kinds.append(kind)
+            lims.append(limits[i] if limits is not None else row.get("limits"))
+            F = F @ rotation((0, 0, 1), theta) @ translation((0, 0, d))
+            if convention == "standard":
+                F = F @ translation((value["a"], 0, 0)) @ rotation((1, 0, 0), value["alpha"])
+        if tip is not None:
+            if np.ndim(tip) == 2:
+                tool = as_array("tip", tip, (4, 4))
+                as_rotation("tip", tool[:3, :3])
+            else:
+                tool = translation(as_vector("tip", tip, 3))
+            F = F @ tool
+        offsets = np.diff(np.vstack([np.zeros(3), *pivots]), axis=0)
+        joints: list[Joint] = [
+            (Hinge if kind == "R" else Slider)(offset=tuple(r), axis=tuple(a),
+                                                 limits=lim)  # type: ignore[arg-type]
+            for r, a, kind, lim in zip(offsets, axes, kinds, lims, strict=True)]
+        return cls(joints, tip=F[:3, 3] - pivots[-1], tip_rotation=F[:3, :3])
+
     def __repr__(self) -> str:
         joints = ",\n       ".join(repr(j) for j in self.joints)
-        return f"Chain([{joints}],\n      tip={tuple(self.tip.tolist())})"
+        turned = "" if np.array_equal(self.tip_rotation, _EYE3) else (
+            f",\n      tip_rotation={np.round(self.tip_rotation, 6).tolist()}")
+        return f"Chain([{joints}],\n      tip={tuple(self.tip.tolist())}{turned})"
 
     # --- properties -------------------------------------------------------------------------
     @property
@@ -297,7 +383,7 @@ class Chain:
         if self._has_slider:
             steps[1:] += np.where(self._is_hinge, 0.0, phi)[:, None] * axes
         points = np.cumsum(steps, axis=0)
-        return Kinematics(points[:M], axes, points[M])
+        return Kinematics(points[:M], axes, points[M], R[M] @ self.tip_rotation)
 
     def _kinematics_batch(self, phis: FloatArray) -> Kinematics:
         """Many poses (B, M): the same recurrence, each product serving the whole batch::
@@ -334,7 +420,7 @@ class Chain:
                 t = pivot + phis[:, i, None] * axes[:, i]
         e = (R.reshape(B * 3, 3) @ self.tip).reshape(B, 3)
         e += t
-        return Kinematics(pivots, axes, e)
+        return Kinematics(pivots, axes, e, R @ self.tip_rotation)
 
     def _pass(self, phi: FloatArray) -> Kinematics:
         return self._kinematics_one(phi) if phi.ndim == 1 else self._kinematics_batch(phi)
@@ -398,15 +484,66 @@ class Chain:
         """
         return self.kinematics(phi).e[..., : self.e_size]
 
-    def jacobian(self, phi: ArrayLike) -> FloatArray:
+    def jacobian(self, phi: ArrayLike, orientation: bool = False) -> FloatArray:
         """The geometric Jacobian J(e, Φ) = de/dΦ, shape (N, M) (or (B, N, M) for a batch).
 
         .. math:: \\frac{\\partial \\mathbf{e}}{\\partial \\phi_i} = \\mathbf{a}'_i \\times
                   (\\mathbf{e} - \\mathbf{r}'_i)
 
         for a hinge; a slider's column is a'ᵢ itself. All columns come from one FK pass.
+
+        With ``orientation=True``, e is the full pose (the lecture's 6-DOF end effector) and J
+        gains the rows of the end effector's angular velocity per unit φᵢ: a'ᵢ for a hinge,
+        0 for a slider (it turns nothing). Shape (6, M); (3, M) for a planar arm, whose
+        orientation is one angle about z (its row is all ones).
         """
+        if orientation:
+            return self.frame_and_jacobian(phi)[1]
         return self.fk_and_jacobian(phi)[1]
+
+    def end_frame(self, phi: ArrayLike) -> FloatArray:
+        """The end effector's frame: its orientation R_e and position e as a 4x4 matrix,
+        ``W_M · T(tip) · R(tip_rotation)``; shape (4, 4), or (B, 4, 4) for a batch.
+
+        Examples
+        --------
+        >>> arm = planar_arm([1.0, 1.0])
+        >>> np.round(arm.end_frame([np.pi / 2, 0.0]), 12) + 0.0
+        array([[ 0., -1.,  0.,  0.],
+               [ 1.,  0.,  0.,  2.],
+               [ 0.,  0.,  1.,  0.],
+               [ 0.,  0.,  0.,  1.]])
+        """
+        return self._frame(self.kinematics(phi))
+
+    def _frame(self, k: Kinematics) -> FloatArray:
+        T = np.zeros((*k.e.shape[:-1], 4, 4))
+        T[..., :3, :3] = k.rotation
+        T[..., :3, 3] = k.e
+        T[..., 3, 3] = 1.0
+        return T
+
+    def _orientation_rows(self, k: Kinematics) -> FloatArray:
+        """(..., 3, M): a'ᵢ for a hinge, 0 for a slider."""
+        rows = np.swapaxes(k.axes, -1, -2).copy()
+        if self._has_slider:
+            rows[..., :, ~self._is_hinge] = 0.0
+        return cast(FloatArray, rows)
+
+    def frame_and_jacobian(self, phi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """The end frame (4, 4) and the full-pose Jacobian (6, M) (planar: (3, M)) from one
+        FK pass, what a full-pose IK iteration needs; with a leading B for a batch."""
+        k = self.kinematics(phi)
+        n = self.e_size
+        rows = self._orientation_rows(k)
+        J = np.concatenate([self._columns(k)[..., :n, :], rows[..., 3 - self.angle_size:, :]],
+                           axis=-2)
+        return self._frame(k), J
+
+    @property
+    def angle_size(self) -> int:
+        """How many orientation DOFs the end effector has: 3 (1 for a planar arm)."""
+        return 3 if self.e_size == 3 else 1
 
     def fk_and_jacobian(self, phi: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """e (N,) and J (N, M) from one FK pass, what each IK iteration needs; for a batch
@@ -419,8 +556,7 @@ class Chain:
                            method: str = "central") -> FloatArray:
         """J by finite differences of :meth:`end_effector`: the lecture's fallback."""
         check_choice("method", method, ("forward", "backward", "central"))
-        J = _numerical_jacobian(self.end_effector, self.check_phi(phi), h=h, method=method)
-        return cast(FloatArray, J)
+        return _numerical_jacobian(self.end_effector, self.check_phi(phi), h=h, method=method)
 
 
 class PlanarArm(Chain):
@@ -465,7 +601,10 @@ class PlanarArm(Chain):
         links[..., 1:, 1] = self._lengths * np.sin(theta)
         ends = np.cumsum(links, axis=-2)
         axes = self._up if phi.ndim == 1 else np.broadcast_to(self._up, (*phi.shape, 3))
-        return Kinematics(ends[..., :-1, :], axes, ends[..., -1, :])
+        c, s = np.cos(theta[..., -1]), np.sin(theta[..., -1])
+        R = np.zeros((*phi.shape[:-1], 3, 3))
+        R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1], R[..., 2, 2] = c, -s, s, c, 1.0
+        return Kinematics(ends[..., :-1, :], axes, ends[..., -1, :], R)
 
     def _columns(self, k: Kinematics) -> FloatArray:
         """(..., 2, M): a'ᵢ = z, so a'ᵢ × (e − r'ᵢ) = (−(e_y − r'_y), e_x − r'_x)."""

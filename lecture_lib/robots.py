@@ -7,6 +7,9 @@ import numpy as np
 from ._validation import FloatArray, check_count
 from .chain import Chain, Hinge
 
+_DEG = np.pi / 180
+_INCH = 0.0254
+
 #: The Franka Emika Panda's published joint limits (radians), joints 1 to 7.
 PANDA_LIMITS = ((-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
                 (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973))
@@ -38,6 +41,127 @@ def panda(limits: bool = True) -> Chain:
               for i, (r, a) in enumerate(spec)]
     return Chain(joints, tip=(0, 0, -0.107))
 
+
+
+def puma560() -> Chain:
+    """The Unimation Puma 560 (6 hinges, a spherical wrist), standard DH, metres.
+
+    Corke's parameter set (robotics-toolbox-python ``models.DH.Puma560``, after Corke &
+    Armstrong-Hélouvry, "A search for consensus among model parameters reported for the
+    PUMA 560 robot", ICRA 1994): d₁ = 26.45 in (mounting surface to shoulder),
+    a₂ = 0.4318, d₃ = 0.15005, a₃ = 0.0203, d₄ = 0.4318; limits in degrees ±160,
+    [−45, 225], [−225, 45], [−110, 170], ±100, ±266.
+
+    Examples
+    --------
+    >>> [round(float(v), 4) for v in puma560().end_effector([0] * 6)]
+    [0.4521, -0.15, 1.1036]
+    """
+    pi = np.pi
+    rows: list[dict[str, object]] = [
+        {"d": 26.45 * _INCH, "alpha": pi / 2, "limits": (-160 * _DEG, 160 * _DEG)},
+        {"a": 0.4318, "limits": (-45 * _DEG, 225 * _DEG)},
+        {"d": 0.15005, "a": 0.0203, "alpha": -pi / 2, "limits": (-225 * _DEG, 45 * _DEG)},
+        {"d": 0.4318, "alpha": pi / 2, "limits": (-110 * _DEG, 170 * _DEG)},
+        {"alpha": -pi / 2, "limits": (-100 * _DEG, 100 * _DEG)},
+        {"limits": (-266 * _DEG, 266 * _DEG)},
+    ]
+    return Chain.from_dh(rows)
+
+
+def ur5() -> Chain:
+    """The Universal Robots UR5 (6 hinges), standard DH, metres.
+
+    Universal Robots' "Parameters for calculations of kinematics and dynamics" (as in
+    robotics-toolbox-python ``models.DH.UR5``): d₁ = 0.089459, a₂ = −0.425, a₃ = −0.39225,
+    d₄ = 0.10915, d₅ = 0.09465, d₆ = 0.0823; every joint turns ±360°.
+
+    Examples
+    --------
+    >>> [round(float(v), 4) for v in ur5().end_effector([0] * 6)]
+    [-0.8173, -0.1915, -0.0052]
+    """
+    pi = np.pi
+    turn = (-2 * pi, 2 * pi)
+    rows = [{"d": 0.089459, "alpha": pi / 2}, {"a": -0.425}, {"a": -0.39225},
+            {"d": 0.10915, "alpha": pi / 2}, {"d": 0.09465, "alpha": -pi / 2}, {"d": 0.0823}]
+    return Chain.from_dh([{**row, "limits": turn} for row in rows])
+
+
+def stanford() -> Chain:
+    """The Stanford arm (hinge, hinge, slider, spherical wrist), standard DH, metres.
+
+    Stanford AIM-177, figure 2.3 (as in robotics-toolbox-python ``models.DH.Stanford``):
+    d₁ = 0.412, d₂ = 0.154, the slider's fixed angle −90° with a₃ = 0.0203 and travel
+    12 to 50 in; limits ±170°, ±170°, ±170°, ±90°, ±170° for the hinges.
+
+    Examples
+    --------
+    >>> arm = stanford()
+    >>> arm.is_hinge.tolist()
+    [True, True, False, True, True, True]
+    """
+    pi = np.pi
+    rows: list[dict[str, object]] = [
+        {"d": 0.412, "alpha": -pi / 2, "limits": (-170 * _DEG, 170 * _DEG)},
+        {"d": 0.154, "alpha": pi / 2, "limits": (-170 * _DEG, 170 * _DEG)},
+        {"kind": "P", "theta": -pi / 2, "a": 0.0203, "limits": (12 * _INCH, 50 * _INCH)},
+        {"alpha": -pi / 2, "limits": (-170 * _DEG, 170 * _DEG)},
+        {"alpha": pi / 2, "limits": (-90 * _DEG, 90 * _DEG)},
+        {"limits": (-170 * _DEG, 170 * _DEG)},
+    ]
+    return Chain.from_dh(rows)
+
+
+def cobra600() -> Chain:
+    """The Adept (Omron) Cobra 600 SCARA: hinge, hinge, slider, hinge; standard DH, metres.
+
+    As in robotics-toolbox-python ``models.DH.Cobra600``: d₁ = 0.387, a₁ = 0.325,
+    a₂ = 0.275 with α₂ = 180° (the quill points down), a 0.21 m vertical stroke;
+    limits ±50°, ±88°, [0, 0.21] m and ±360° for the wrist.
+
+    Examples
+    --------
+    >>> [round(float(v), 4) for v in cobra600().end_effector([0, 0, 0.1, 0])]
+    [0.6, 0.0, 0.287]
+    """
+    rows: list[dict[str, object]] = [
+        {"d": 0.387, "a": 0.325, "limits": (-50 * _DEG, 50 * _DEG)},
+        {"a": 0.275, "alpha": np.pi, "limits": (-88 * _DEG, 88 * _DEG)},
+        {"kind": "P", "limits": (0.0, 0.21)},
+        {"limits": (-2 * np.pi, 2 * np.pi)},
+    ]
+    return Chain.from_dh(rows)
+
+
+#: The KUKA LBR iiwa 14 R820's limits (radians), joints A1 to A7.
+IIWA14_LIMITS = ((-2.9668, 2.9668), (-2.0942, 2.0942), (-2.9668, 2.9668), (-2.0942, 2.0942),
+                 (-2.9668, 2.9668), (-2.0942, 2.0942), (-3.0541, 3.0541))
+
+
+def iiwa14() -> Chain:
+    """The KUKA LBR iiwa 14 R820 (7 hinges), metres, from its URDF.
+
+    ROS-Industrial's ``kuka_lbr_iiwa_support`` description (``lbr_iiwa_14_r820``, which
+    robotics-toolbox-python's ``models.URDF.LBR`` loads): every joint origin has zero
+    rotation, so the URDF's origins and axes are the lecture's offsets rᵢ and axes aᵢ
+    directly; the flange (``tool0``) is 0.126 m past joint A7. Limits: :data:`IIWA14_LIMITS`.
+
+    Examples
+    --------
+    >>> [round(float(v), 4) for v in iiwa14().end_effector([0] * 7)]
+    [0.0, 0.0, 1.306]
+    """
+    spec = [((0, 0, 0), (0, 0, 1)), ((-0.00043624, 0, 0.36), (0, 1, 0)),
+            ((0, 0, 0), (0, 0, 1)), ((0.00043624, 0, 0.42), (0, -1, 0)),
+            ((0, 0, 0), (0, 0, 1)), ((0, 0, 0.4), (0, 1, 0)), ((0, 0, 0), (0, 0, 1))]
+    joints = [Hinge(offset=r, axis=a, limits=IIWA14_LIMITS[i]) for i, (r, a) in enumerate(spec)]
+    return Chain(joints, tip=(0, 0, 0.126))
+
+
+#: Every reference robot by name, each with its published limits.
+ROBOTS = {"panda": panda, "puma560": puma560, "ur5": ur5, "stanford": stanford,
+          "cobra600": cobra600, "iiwa14": iiwa14}
 
 def reachable_goals(chain: Chain, n: int, seed: int) -> FloatArray:
     """n goals the chain can reach: goal = FK(Φ*) for seeded random poses Φ* within the

@@ -93,3 +93,120 @@ def transform_direction(W: ArrayLike, a: ArrayLike) -> FloatArray:
     """
     W = _check_matrix(W)
     return W[:3, :3] @ as_vector("a", a, 3)
+
+
+# --- orientation: rotation matrices, rotation vectors, goal frames ---------------------------
+def as_rotation(name: str, R: ArrayLike, atol: float = 1e-6) -> FloatArray:
+    """``R`` checked to be a 3x3 rotation (RᵀR = I, det R = +1, within ``atol``), returned
+    as the nearest exact rotation, or a ValueError naming ``name``."""
+    M = as_array(name, R, (3, 3))
+    if not np.allclose(M.T @ M, np.eye(3), atol=atol) or np.linalg.det(M) <= 0:
+        raise ValueError(f"{name} must be a rotation matrix (orthonormal, det +1), got "
+                         f"{np.round(M, 6).tolist()}")
+    U, _, Vt = np.linalg.svd(M)
+    return U @ Vt  # type: ignore[no-any-return]
+
+
+def rotation_vector(R: ArrayLike) -> FloatArray:
+    """The log map: the rotation vector θ·a (unit axis a, angle θ in [0, π]) of R.
+
+    For one R (3, 3) or a batch (..., 3, 3). It inverts Rodrigues' formula: the skew part of
+    R gives sin θ · a, the trace gives cos θ; near θ = π, where sin θ vanishes, the axis
+    comes from the symmetric part (R + Rᵀ)/2 = cos θ I + (1 − cos θ) a aᵀ instead.
+
+    Examples
+    --------
+    >>> np.round(rotation_vector(rotation((0, 0, 1), 0.5)[:3, :3]), 12) + 0.0
+    array([0. , 0. , 0.5])
+    >>> np.round(rotation_vector(rotation((1, 0, 0), np.pi)[:3, :3]), 12) + 0.0
+    array([3.14159265, 0.        , 0.        ])
+    """
+    M = np.asarray(R, dtype=np.float64)
+    w = 0.5 * np.stack([M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0],
+                        M[..., 1, 0] - M[..., 0, 1]], axis=-1)  # sin θ · a
+    cos = np.clip(0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
+    sin = np.sqrt(np.einsum("...k,...k->...", w, w))
+    theta = np.arctan2(sin, cos)
+    # θ / sin θ, with its series near 0
+    small = np.where(sin > 1e-8, theta / np.where(sin > 1e-8, sin, 1.0), 1.0 + theta**2 / 6)
+    v = w * small[..., None]
+    wide = cos < 0.0  # θ > π/2: take the axis from a aᵀ = ((R + Rᵀ)/2 − cos θ I) / (1 − cos θ)
+    if np.any(wide):
+        S = 0.5 * (M + np.swapaxes(M, -1, -2)) - cos[..., None, None] * np.eye(3)
+        S = S / np.where(wide, 1.0 - cos, 1.0)[..., None, None]
+        diag = np.diagonal(S, axis1=-2, axis2=-1)
+        k = np.argmax(diag, axis=-1)
+        col = np.take_along_axis(S, k[..., None, None], axis=-1)[..., 0]
+        a = col / np.sqrt(np.maximum(np.take_along_axis(diag, k[..., None], axis=-1), 1e-300))
+        a = np.where(np.einsum("...k,...k->...", a, w)[..., None] < 0, -a, a)
+        v = np.where(wide[..., None], a * theta[..., None], v)
+    return v  # type: ignore[no-any-return]
+
+
+def rotation_from_vector(v: ArrayLike) -> FloatArray:
+    """The exp map: the 3x3 rotation by |v| about v / |v| (Rodrigues), I for v = 0.
+
+    Examples
+    --------
+    >>> bool(np.allclose(rotation_from_vector([0, 0, 0.5]), rotation((0, 0, 1), 0.5)[:3, :3]))
+    True
+    """
+    w = as_vector("v", v, 3)
+    theta = float(np.linalg.norm(w))
+    if theta < 1e-300:
+        return np.eye(3)
+    K = skew(w / theta)
+    return np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)  # type: ignore[no-any-return]
+
+
+def rpy_rotation(rpy: ArrayLike) -> FloatArray:
+    """Roll-pitch-yaw angles (radians) as a rotation: R = R_z(yaw) R_y(pitch) R_x(roll),
+    i.e. roll about x first, then pitch about y, then yaw about z, all about world axes."""
+    roll, pitch, yaw = as_vector("rpy", rpy, 3)
+    return (rotation((0, 0, 1), yaw) @ rotation((0, 1, 0), pitch)
+            @ rotation((1, 0, 0), roll))[:3, :3]
+
+
+_axis_rotation = rotation  # goal_frame's argument `rotation` hides the function
+
+
+def goal_frame(position: ArrayLike, rpy: ArrayLike | None = None,
+               axis_angle: tuple[ArrayLike, float] | None = None,
+               rotation: ArrayLike | None = None) -> FloatArray:
+    """A 4x4 goal frame for full-pose IK: where the end effector should be, and how turned.
+
+    Parameters
+    ----------
+    position : array_like, shape (3,)
+    rpy : array_like, shape (3,), optional
+        Roll, pitch, yaw in radians (see :func:`rpy_rotation`).
+    axis_angle : (array_like (3,), float), optional
+        A rotation axis (any non-zero length) and an angle in radians.
+    rotation : array_like, shape (3, 3), optional
+        A rotation matrix. At most one of ``rpy``, ``axis_angle``, ``rotation``; none: I.
+
+    Examples
+    --------
+    >>> T = goal_frame([0.3, 0.0, 0.5], rpy=[0.0, np.pi / 2, 0.0])
+    >>> np.round(T, 12) + 0.0
+    array([[ 0. ,  0. ,  1. ,  0.3],
+           [ 0. ,  1. ,  0. ,  0. ],
+           [-1. ,  0. ,  0. ,  0.5],
+           [ 0. ,  0. ,  0. ,  1. ]])
+    """
+    given = [name for name, value in (("rpy", rpy), ("axis_angle", axis_angle),
+                                      ("rotation", rotation)) if value is not None]
+    if len(given) > 1:
+        raise ValueError(f"give at most one of rpy, axis_angle and rotation, got {given}")
+    T = np.eye(4)
+    T[:3, 3] = as_vector("position", position, 3)
+    if rpy is not None:
+        T[:3, :3] = rpy_rotation(rpy)
+    elif axis_angle is not None:
+        if not isinstance(axis_angle, (tuple, list)) or len(axis_angle) != 2:
+            raise TypeError(f"axis_angle must be a pair (axis, angle), got {axis_angle!r}")
+        axis, angle = axis_angle
+        T[:3, :3] = _axis_rotation(axis, angle)[:3, :3]
+    elif rotation is not None:
+        T[:3, :3] = as_rotation("rotation", rotation)
+    return T

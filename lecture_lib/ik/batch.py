@@ -10,84 +10,95 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import FloatArray, as_array
+from .._validation import FloatArray
 from ..chain import Chain
+from .goals import Goal, as_goal
 from .results import Attempt, IKBatchResult
 from .settings import Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
-from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, beyond_reach, improved, stop_code
+from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
 
 
-def descend_batch(chain: Chain, goals: FloatArray, phi0s: FloatArray,
-                  s: Settings) -> IKBatchResult:
-    """One descent per goal, goals (B, N) from phi0s (B, M)."""
+def descend_batch(chain: Chain, goal: Goal, phi0s: FloatArray, s: Settings) -> IKBatchResult:
+    """One descent per goal, B goals from phi0s (B, M)."""
     B, M = phi0s.shape
     status = np.full(B, MAX_ITER)
     iterations = np.zeros(B, dtype=int)
-    rows, g, phi = np.arange(B), goals, phi0s.copy()
-    beyond, floor = beyond_reach(chain, g, s.tol)
-    e, J = chain.fk_and_jacobian(phi)
-    error = norms(g - e)
+    rows, g, phi = np.arange(B), goal, phi0s.copy()
+    beyond, floor = g.beyond_reach(chain, s.tol)
+    r, J = g.residual(chain, phi)
+    error, angle = g.errors(r)
+    cost = norms(r)
     since = np.zeros(B, dtype=int)
-    best_phi, best_e, best_error = phi.copy(), e.copy(), error.copy()
-    history = [(rows, phi, error)]
+    best_phi, best_r, best_cost = phi.copy(), r.copy(), cost.copy()
+    history = [(rows, phi, error, angle)]
 
     for k in range(s.max_iter + 1):
-        code = stop_code(chain, s.method, error, g - e, J, phi, since, beyond, floor,
-                         tol=s.tol, patience=s.patience, last=k == s.max_iter)
+        code = stop_code(chain, s.method, r, J, phi, error, angle, since, beyond, floor,
+                         tol=s.tol, angle_tol=s.angle_tol, patience=s.patience,
+                         last=k == s.max_iter, scale=s.joint_scale)
         stop = code != GO_ON
         if stop.any():  # these goals leave the working set
             status[rows[stop]] = code[stop]
             go = ~stop
-            rows, g, phi, e, J, error = rows[go], g[go], phi[go], e[go], J[go], error[go]
-            since, beyond, floor = since[go], beyond[go], floor[go]
+            rows, g, phi, r, J = rows[go], g.rows(go), phi[go], r[go], J[go]
+            error, angle, since, beyond, floor = (
+                error[go], angle[go], since[go], beyond[go], floor[go])
             if rows.size == 0:
                 break
         if s.method == "ccd":
-            phi = ccd_sweep(chain, phi, g, s.beta)
+            phi = ccd_sweep(chain, phi, g.position, s.beta)
         else:
-            de = clamp_step(s.beta * (g - e), s.max_step)
-            dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain)
+            de = clamp_step(s.beta * r, s.max_step)
+            dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
+                                      s.joint_scale)
             phi = np.clip(phi + dphi, chain.lower, chain.upper)
-        e, J = chain.fk_and_jacobian(phi)
-        error = norms(g - e)
+        r, J = g.residual(chain, phi)
+        error, angle = g.errors(r)
+        cost = norms(r)
         iterations[rows] += 1
-        history.append((rows, phi, error))
-        better = improved(error, best_error[rows])
+        history.append((rows, phi, error, angle))
+        better = improved(cost, best_cost[rows])
         if better.any():
             won = rows[better]
-            best_phi[won], best_e[won], best_error[won] = phi[better], e[better], error[better]
+            best_phi[won], best_r[won], best_cost[won] = phi[better], r[better], cost[better]
         since = np.where(better, 0, since + 1)
 
-    hist_phis = np.empty((len(history), B, M))
-    hist_errors = np.empty((len(history), B))
-    hist_phis[0], hist_errors[0] = phi0s, history[0][2]
-    for k in range(1, len(history)):  # carry every goal's last pose forward
-        r, p, er = history[k]
-        hist_phis[k], hist_errors[k] = hist_phis[k - 1], hist_errors[k - 1]
-        hist_phis[k, r], hist_errors[k, r] = p, er
-    return IKBatchResult(phi=best_phi, status=status, iterations=iterations, error=best_error,
-                         e=best_e, goals=goals, method=s.method,
-                         attempt=Attempt(np.arange(B), hist_phis, hist_errors, iterations.copy()))
+    hist = [np.empty((len(history), B, M)), np.empty((len(history), B)),
+            np.empty((len(history), B))]
+    for k, (rows_k, *values) in enumerate(history):  # carry every goal's last pose forward
+        for h, v in zip(hist, values, strict=True):
+            if k:
+                h[k] = h[k - 1]
+            h[k, rows_k] = v
+    best_error, best_angle = goal.errors(best_r)
+    return IKBatchResult(
+        phi=best_phi, status=status, iterations=iterations, error=best_error,
+        angle_error=best_angle if goal.is_pose else None, e=goal.e(best_r),
+        goals=np.array([goal.frame(b) for b in range(B)]), method=s.method,
+        attempt=Attempt(np.arange(B), hist[0], hist[1], hist[2] if goal.is_pose else None,
+                        iterations.copy()))
 
 
-def with_restarts_batch(chain: Chain, goals: FloatArray, phi0s: FloatArray,
+def with_restarts_batch(chain: Chain, goal: Goal, phi0s: FloatArray,
                         s: Settings) -> IKBatchResult:
     """:func:`descend_batch`, then again from random poses for the goals that stalled or
     ran out of iterations; goal b gets the restarts it would get alone."""
-    result = descend_batch(chain, goals, phi0s, s)
+    result = descend_batch(chain, goal, phi0s, s)
     for k in range(1, s.restarts + 1):
         again = np.flatnonzero(np.isin(result.status, (STATUSES[STALLED], STATUSES[MAX_ITER])))
         if again.size == 0:
             break
-        starts = np.array([restart_pose(chain, s.seed, k, goals[b], phi0s[b]) for b in again])
-        result.merge_restart(again, descend_batch(chain, goals[again], starts, s), k)
+        starts = np.array([restart_pose(chain, s.seed, k, goal.frame(int(b)).ravel(),
+                                        phi0s[b]) for b in again])
+        result.merge_restart(again, descend_batch(chain, goal.rows(again), starts, s), k)
     return result
 
 
 def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None,
                    method: str = "dls", beta: float = 1.0, tol: float = 1e-6,
-                   max_iter: int = 200, *, damping: float | None = None,
+                   max_iter: int = 200, *, angle_tol: float = 1e-6,
+                   damping: float | None = None,
                    max_step: float | None = None, patience: int = 10, restarts: int = 0,
                    seed: int = 0) -> IKBatchResult:
     """:func:`~lecture_lib.ik.solve_ik` for many goals at once, vectorized over the goals.
@@ -98,7 +109,8 @@ def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None
 
     Parameters
     ----------
-    goals : array_like, shape (B, N)
+    goals : array_like, shape (B, N) or (B, 4, 4)
+        B positions, or B goal frames for full-pose IK.
     phi0 : array_like, shape (M,) or (B, M), optional
         One start for all goals, or one per goal.
 
@@ -119,10 +131,14 @@ def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None
     >>> rs[0].status
     'converged'
     """
-    s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed)
+    pose = np.ndim(goals) == 3
+    s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
+                 angle_tol, pose)
     if not isinstance(chain, Chain):  # for the type checker; settings() has raised already
         raise TypeError("chain must be a Chain")
-    g = as_array("goals", goals, (None, chain.e_size))
-    if g.shape[0] == 0:
-        raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size})")
-    return with_restarts_batch(chain, g, start_poses(chain, phi0, g.shape[0]), s)
+    g = as_goal(chain, goals, s.weight, batch=True)
+    B = g.position.shape[0]
+    if B == 0:
+        raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size}) "
+                         f"or (B, 4, 4)")
+    return with_restarts_batch(chain, g, start_poses(chain, phi0, B), s)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import overload
 
 import numpy as np
@@ -58,14 +58,33 @@ class IKResult:
     goal: FloatArray
     method: str
     restarts: int = 0
+    angle_error: float | None = None
+    angle_errors: FloatArray | None = None
 
     def __repr__(self) -> str:
         again = f", restarts={self.restarts}" if self.restarts else ""
+        turn = "" if self.angle_error is None else f", angle_error={self.angle_error:.2e}"
         return (
             f"IKResult(method={self.method!r}, status={self.status!r}, "
-            f"iterations={self.iterations}, error={self.error:.2e}{again},\n"
+            f"iterations={self.iterations}, error={self.error:.2e}{turn}{again},\n"
             f"         phi={format_array(self.phi)})"
         )
+
+    def followed_by(self, again: IKResult, k: int) -> IKResult:
+        """This result, then restart ``k`` from a new pose: the better pose wins, the
+        histories are joined, and the jump to the new start counts as a step."""
+        winner = again if _cost(again) <= _cost(self) else self
+        joined = (None if self.angle_errors is None or again.angle_errors is None
+                  else np.concatenate([self.angle_errors, again.angle_errors]))
+        return replace(winner, iterations=self.iterations + again.iterations + 1,
+                       phis=np.concatenate([self.phis, again.phis]),
+                       errors=np.concatenate([self.errors, again.errors]),
+                       angle_errors=joined, restarts=k)
+
+
+def _cost(r: IKResult) -> tuple[bool, float, float]:
+    """Which result is better: converged first, then the smaller errors."""
+    return (not r.converged, r.error, r.angle_error or 0.0)
 
 
 @dataclass
@@ -76,6 +95,7 @@ class Attempt:
     rows: NDArray[np.intp]
     phis: FloatArray
     errors: FloatArray
+    angle_errors: FloatArray | None
     steps: NDArray[np.int_]
 
 
@@ -88,9 +108,10 @@ class IKBatchResult(Sequence[IKResult]):
     """
 
     def __init__(self, *, phi: FloatArray, status: NDArray[np.int_], iterations: NDArray[np.int_],
-                 error: FloatArray, e: FloatArray, goals: FloatArray, method: str,
-                 attempt: Attempt):
+                 error: FloatArray, angle_error: FloatArray | None, e: FloatArray,
+                 goals: FloatArray, method: str, attempt: Attempt):
         self.phi, self.error, self.e, self.goals, self.method = phi, error, e, goals, method
+        self.angle_error = angle_error
         self.iterations = iterations
         self._codes = status
         self.restarts = np.zeros(len(phi), dtype=int)
@@ -112,14 +133,17 @@ class IKBatchResult(Sequence[IKResult]):
     def __iter__(self) -> Iterator[IKResult]:
         return (self[b] for b in range(len(self)))
 
-    def _history(self, b: int) -> tuple[FloatArray, FloatArray]:
-        phis, errors = [], []
+    def _history(self, b: int) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+        phis, errors, angles = [], [], []
         for a in self._attempts:
             j = int(np.searchsorted(a.rows, b))
             if j < a.rows.size and a.rows[j] == b:
                 phis.append(a.phis[: a.steps[j] + 1, j])
                 errors.append(a.errors[: a.steps[j] + 1, j])
-        return np.concatenate(phis), np.concatenate(errors)
+                if a.angle_errors is not None:
+                    angles.append(a.angle_errors[: a.steps[j] + 1, j])
+        return (np.concatenate(phis), np.concatenate(errors),
+                np.concatenate(angles) if angles else None)
 
     @overload
     def __getitem__(self, index: int) -> IKResult: ...
@@ -130,24 +154,29 @@ class IKBatchResult(Sequence[IKResult]):
         if isinstance(index, slice):
             return [self[i] for i in range(*index.indices(len(self)))]
         b = range(len(self))[index]
-        phis, errors = self._history(b)
+        phis, errors, angles = self._history(b)
         return IKResult(
             phi=self.phi[b].copy(), converged=bool(self.converged[b]),
             status=str(self.status[b]), iterations=int(self.iterations[b]),
             error=float(self.error[b]), phis=phis, errors=errors, e=self.e[b].copy(),
-            goal=self.goals[b].copy(), method=self.method, restarts=int(self.restarts[b]))
+            goal=self.goals[b].copy(), method=self.method, restarts=int(self.restarts[b]),
+            angle_error=None if self.angle_error is None else float(self.angle_error[b]),
+            angle_errors=angles)
 
     def merge_restart(self, rows: NDArray[np.intp], attempt: IKBatchResult, k: int) -> None:
         """Fold restart ``k`` of the goals ``rows`` in: the better pose wins; the jump to
         the new start counts as a step; histories are joined."""
         self.restarts[rows] = k
         self.iterations[rows] += attempt.iterations + 1
-        take = attempt.error <= self.error[rows]
+        take = _better_or_equal(attempt, self, rows)
         won = rows[take]
         self.phi[won], self.e[won] = attempt.phi[take], attempt.e[take]
         self.error[won], self._codes[won] = attempt.error[take], attempt._codes[take]
+        if self.angle_error is not None and attempt.angle_error is not None:
+            self.angle_error[won] = attempt.angle_error[take]
         history = attempt._attempts[0]
-        self._attempts.append(Attempt(rows, history.phis, history.errors, history.steps))
+        self._attempts.append(Attempt(rows, history.phis, history.errors,
+                                      history.angle_errors, history.steps))
 
     @property
     def success_rate(self) -> float:
@@ -158,3 +187,22 @@ class IKBatchResult(Sequence[IKResult]):
         status = self.status
         counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
         return f"IKBatchResult(method={self.method!r}, goals={len(self)}, status={counts})"
+
+
+def _better_or_equal(new: IKBatchResult, old: IKBatchResult,
+                     rows: NDArray[np.intp]) -> NDArray[np.bool_]:
+    """Per goal: is the restart at least as good (converged first, then the smaller errors),
+    the batch's version of :meth:`IKResult.followed_by`'s rule."""
+    new_key: list[FloatArray] = [(~new.converged).astype(float), new.error, _angles(new)]
+    old_key: list[FloatArray] = [(~old.converged[rows]).astype(float), old.error[rows],
+                                 _angles(old)[rows]]
+    better = np.zeros(rows.size, dtype=bool)
+    tied = np.ones(rows.size, dtype=bool)
+    for n, o in zip(new_key, old_key, strict=True):
+        better |= tied & (n < o)
+        tied &= n == o
+    return better | tied
+
+
+def _angles(r: IKBatchResult) -> FloatArray:
+    return np.zeros(len(r)) if r.angle_error is None else r.angle_error

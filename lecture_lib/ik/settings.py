@@ -28,6 +28,8 @@ class Settings:
     method: str
     beta: float
     tol: float
+    angle_tol: float
+    weight: float
     max_iter: int
     damping: float | None
     lam0: float
@@ -35,6 +37,8 @@ class Settings:
     patience: int
     restarts: int
     seed: int
+    joint_scale: FloatArray | None = None
+
 
     @property
     def step(self) -> StepRule:
@@ -47,26 +51,39 @@ class Settings:
 
 
 def length_scale(chain: Chain) -> float:
-    """A length for the chain's defaults: its reach, or 1 when that is unbounded."""
-    return chain.reach if np.isfinite(chain.reach) and chain.reach > 0 else 1.0
+    """The chain's own length, for every default that has units: its reach, or the sum of
+    its segments when a free slider makes the reach unbounded (1 if that is 0 too)."""
+    if np.isfinite(chain.reach) and chain.reach > 0:
+        return chain.reach
+    rigid = float(chain.segments.sum())
+    return rigid if rigid > 0 else 1.0
 
 
 def settings(chain: object, method: object, beta: object, tol: object, max_iter: object,
              damping: object, max_step: object, patience: object, restarts: object,
-             seed: object) -> Settings:
-    """Check every option, naming the one that is wrong; fill in the chain's defaults."""
+             seed: object, angle_tol: object = 1e-6, pose: bool = False) -> Settings:
+    """Check every option, naming the one that is wrong; fill in the chain's defaults.
+
+    ``pose``: the goal is a full pose (position and orientation), not a position.
+    """
     if not isinstance(chain, Chain):
         raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm), got {chain!r}")
     method = check_choice("method", method, METHODS)
-    if method == "inverse" and chain.e_size != chain.dof:
+    N = chain.e_size + (chain.angle_size if pose else 0)
+    if method == "inverse" and N != chain.dof:
         raise ValueError(
             f"method='inverse' needs a square Jacobian, but this chain's J is "
-            f"{chain.e_size}x{chain.dof} (N = {chain.e_size} end-effector DOFs, M = {chain.dof} "
-            f"joints): use method='pinv' or method='dls'"
+            f"{N}x{chain.dof} (N = {N} end-effector DOFs, M = {chain.dof} joints): "
+            f"use method='pinv' or method='dls'"
         )
+    if method == "ccd" and pose:
+        raise ValueError("method='ccd' reaches positions only; for a full-pose goal (a 4x4 "
+                         "frame) use method='dls', 'pinv', 'transpose' or 'inverse'")
     scale = length_scale(chain)
+    joint_scale = None if not np.any(~chain.is_hinge) else np.where(chain.is_hinge, 1.0, scale)
     return Settings(
         method=method, beta=check_beta(beta), tol=check_tol(tol),
+        angle_tol=check_tol(angle_tol, "angle_tol"), weight=scale,
         max_iter=check_count("max_iter", max_iter, minimum=1),
         damping=None if damping is None else as_float("damping", damping, positive=True),
         lam0=1e-3 * scale,
@@ -75,6 +92,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         patience=check_count("patience", patience, minimum=1),
         restarts=check_count("restarts", restarts, minimum=0),
         seed=check_count("seed", seed, minimum=0),
+        joint_scale=joint_scale,
     )
 
 

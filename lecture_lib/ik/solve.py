@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
 from ..chain import Chain
+from .goals import Goal, as_goal
 from .results import IKResult
 from .settings import Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
@@ -26,65 +27,65 @@ from .stopping import (
     MAX_ITER,
     STALLED,
     STATUSES,
-    beyond_reach,
     improved,
     stop_code,
 )
 
 
-def descend(chain: Chain, goal: FloatArray, phi: FloatArray, s: Settings) -> IKResult:
+def descend(chain: Chain, goal: Goal, phi: FloatArray, s: Settings) -> IKResult:
     """One descent from ``phi`` toward ``goal``: the lecture's loop, line by line."""
-    beyond, floor = beyond_reach(chain, goal, s.tol)      # is g outside what e can reach?
-    e, J = chain.fk_and_jacobian(phi)                     # e and J(e, Φ) at the start
-    error = float(norms(goal - e))
-    phis, errors = [phi], [error]
-    best, since = (phi, e, error), 0                      # the best pose so far, and since when
+    beyond, floor = goal.beyond_reach(chain, s.tol)       # is g outside what e can reach?
+    r, J = goal.residual(chain, phi)                      # g − e and J(e, Φ) at the start
+    error, angle = goal.errors(r)
+    phis, errors, angles = [phi], [float(error)], [float(angle)]
+    best, since = (phi, r, float(norms(r))), 0            # the best pose so far, and since when
     for k in range(s.max_iter + 1):
         # while (e is too far from g), and not stuck
-        status = int(stop_code(chain, s.method, error, goal - e, J, phi, since, beyond, floor,
-                               tol=s.tol, patience=s.patience, last=k == s.max_iter))
+        status = int(stop_code(chain, s.method, r, J, phi, error, angle, since, beyond, floor,
+                               tol=s.tol, angle_tol=s.angle_tol, patience=s.patience,
+                               last=k == s.max_iter, scale=s.joint_scale))
         if status != GO_ON:
             break
         if s.method == "ccd":                             # no J: turn one joint at a time
-            phi = ccd_sweep(chain, phi, goal, s.beta)
+            phi = ccd_sweep(chain, phi, goal.position, s.beta)
         else:
-            de = clamp_step(s.beta * (goal - e), s.max_step)   # Δe = β (g − e), clamped
-            dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain)  # J⁻¹ Δe
+            de = clamp_step(s.beta * r, s.max_step)      # Δe = β (g − e), clamped
+            dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
+                                      s.joint_scale)     # ΔΦ = J⁻¹ Δe, or its stand-in
             phi = np.clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits
-        e, J = chain.fk_and_jacobian(phi)                 # compute the new e vector (and J)
-        error = float(norms(goal - e))
+        r, J = goal.residual(chain, phi)                  # compute the new e vector (and J)
+        error, angle = goal.errors(r)
         phis.append(phi)
-        errors.append(error)
+        errors.append(float(error))
+        angles.append(float(angle))
         since += 1
-        if improved(error, best[2]):
-            best, since = (phi, e, error), 0
-    phi, e, error = best
+        if improved(norms(r), best[2]):
+            best, since = (phi, r, float(norms(r))), 0
+    phi, r, _ = best
+    error, angle = goal.errors(r)
     return IKResult(phi=phi, converged=status == CONVERGED, status=STATUSES[status],
-                    iterations=len(phis) - 1, error=error, phis=np.array(phis),
-                    errors=np.array(errors), e=e, goal=goal, method=s.method)
+                    iterations=len(phis) - 1, error=float(error), phis=np.array(phis),
+                    errors=np.array(errors), e=goal.e(r), goal=goal.frame(), method=s.method,
+                    angle_error=float(angle) if goal.is_pose else None,
+                    angle_errors=np.array(angles) if goal.is_pose else None)
 
 
-def with_restarts(chain: Chain, goal: FloatArray, phi0: FloatArray, s: Settings) -> IKResult:
+def with_restarts(chain: Chain, goal: Goal, phi0: FloatArray, s: Settings) -> IKResult:
     """:func:`descend`, then again from random poses while it ends stalled or at max_iter."""
     result = descend(chain, goal, phi0, s)
     for k in range(1, s.restarts + 1):
         if result.status not in (STATUSES[STALLED], STATUSES[MAX_ITER]):
             break
-        again = descend(chain, goal, restart_pose(chain, s.seed, k, goal, phi0), s)
-        winner = again if again.error <= result.error else result
-        result = IKResult(
-            phi=winner.phi, converged=winner.converged, status=winner.status,
-            iterations=result.iterations + again.iterations + 1,  # the jump is a step too
-            error=winner.error, phis=np.concatenate([result.phis, again.phis]),
-            errors=np.concatenate([result.errors, again.errors]), e=winner.e, goal=goal,
-            method=s.method, restarts=k)
+        start = restart_pose(chain, s.seed, k, goal.frame().ravel(), phi0)
+        result = result.followed_by(descend(chain, goal, start, s), k)
     return result
 
 
 def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, method: str = "dls",
              beta: float = 1.0, tol: float = 1e-6, max_iter: int = 200, *,
-             damping: float | None = None, max_step: float | None = None, patience: int = 10,
-             restarts: int = 0, seed: int = 0) -> IKResult:
+             angle_tol: float = 1e-6, damping: float | None = None,
+             max_step: float | None = None, patience: int = 10, restarts: int = 0,
+             seed: int = 0) -> IKResult:
     """Move the end effector to ``goal``: the lecture's basic Jacobian IK loop.
 
     Parameters
@@ -147,6 +148,8 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     >>> solve_ik(arm, goal=[3.0, 0.5]).status
     'unreachable'
     """
-    s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed)
-    g = chain.check_goal(goal)
-    return with_restarts(chain, g, start_poses(chain, phi0, None), s)
+    pose = np.ndim(goal) == 2
+    s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
+                 angle_tol, pose)
+    return with_restarts(chain, as_goal(chain, goal, s.weight, batch=False),
+                         start_poses(chain, phi0, None), s)

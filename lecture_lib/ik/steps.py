@@ -134,23 +134,29 @@ def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
 
 
 def step_within_limits(step: StepRule, J: FloatArray, de: FloatArray,
-                       damping: FloatArray | float, phi: FloatArray, chain: Chain) -> FloatArray:
+                       damping: FloatArray | float, phi: FloatArray, chain: Chain,
+                       scale: FloatArray | None = None) -> FloatArray:
     """ΔΦ from ``step``; a joint pinned at its limit leaves J (its column is zeroed) and the
-    step is taken again, so the other joints do its share of Δe."""
-    dphi = step(J, de, damping)
-    if not chain.has_limits:
-        return dphi
-    pinned = pinned_joints(phi, dphi, chain.lower, chain.upper)
-    if J.ndim == 2:
-        if pinned.any():
-            dphi = step(np.where(pinned, 0.0, J), de, damping)
-        return dphi
-    rows = np.flatnonzero(pinned.any(axis=1))
-    if rows.size:
-        lam = np.asarray(damping)[rows] if np.ndim(damping) else damping
-        Jm = np.where(pinned[rows][:, None, :], 0.0, J[rows])
-        dphi[rows] = step(Jm, de[rows], lam)
-    return dphi
+    step is taken again, so the other joints do its share of Δe.
+
+    ``scale`` (M,), if given, measures each joint in its own unit first: the step is taken
+    for J·diag(scale) and ΔΦ = diag(scale)·ΔΨ. With a slider's unit the chain's length,
+    a slider's travel and a hinge's angle move the tip alike, whatever the length units.
+    """
+    Js = J if scale is None else J * scale
+    dphi = step(Js, de, damping)
+    if chain.has_limits:
+        pinned = pinned_joints(phi, dphi, chain.lower, chain.upper)
+        if J.ndim == 2:
+            if pinned.any():
+                dphi = step(np.where(pinned, 0.0, Js), de, damping)
+        else:
+            rows = np.flatnonzero(pinned.any(axis=1))
+            if rows.size:
+                lam = np.asarray(damping)[rows] if np.ndim(damping) else damping
+                Jm = np.where(pinned[rows][:, None, :], 0.0, Js[rows])
+                dphi[rows] = step(Jm, de[rows], lam)
+    return dphi if scale is None else dphi * scale
 
 
 def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> FloatArray:
@@ -167,7 +173,7 @@ def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> F
     g = np.zeros((*goal.shape[:-1], 3))
     g[..., : goal.shape[-1]] = goal
     for i in reversed(range(chain.dof)):
-        pivots, axes, e = chain.kinematics(phi)
+        pivots, axes, e, _ = chain.kinematics(phi)
         a = axes[..., i, :]
         if chain.is_hinge[i]:
             u, v = e - pivots[..., i, :], g - pivots[..., i, :]

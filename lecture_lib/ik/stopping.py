@@ -11,7 +11,15 @@ from numpy.typing import NDArray
 
 from .._validation import FloatArray
 from ..chain import Chain
-from .steps import SINGULAR_COND, dot, matvec, norms, pinned_joints, sum_of_squares, transposed
+from .steps import (
+    SINGULAR_COND,
+    dot,
+    matvec,
+    norms,
+    pinned_joints,
+    sum_of_squares,
+    transposed,
+)
 
 STATUSES = ("converged", "max_iter", "unreachable", "singular", "stalled")
 CONVERGED, MAX_ITER, UNREACHABLE, SINGULAR, STALLED = range(len(STATUSES))
@@ -37,25 +45,34 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
     return np.asarray(error < best * (1.0 - IMPROVEMENT))
 
 
-def stop_code(chain: Chain, method: str, error: FloatArray | float, r: FloatArray,
-              J: FloatArray, phi: FloatArray, since: NDArray[np.int_] | int,
-              beyond: NDArray[np.bool_],
-              floor: FloatArray, *, tol: float, patience: int, last: bool) -> NDArray[np.int_]:
+def stop_code(chain: Chain, method: str, r: FloatArray, J: FloatArray, phi: FloatArray,
+              error: FloatArray, angle: FloatArray, since: NDArray[np.int_] | int,
+              beyond: NDArray[np.bool_], floor: FloatArray, *, tol: float, angle_tol: float,
+              patience: int, last: bool, scale: FloatArray | None = None) -> NDArray[np.int_]:
     """The status each goal stops with now, or ``GO_ON``.
 
-    - ``converged``: ‖g − e‖ <= tol;
+    ``r`` is g − e and J its Jacobian (for a full pose, the weighted position and
+    orientation rows); ``error`` and ``angle`` are the position and orientation errors.
+
+    - ``converged``: ‖g − e‖ <= tol (and, for a full pose, the angle <= angle_tol);
     - ``stalled`` / ``unreachable`` (beyond the shell): Φ is stationary (Jᵀ(g − e) ≈ 0,
       counting a joint pinned at a limit as still), or ``patience`` steps brought no new
       best, or an unreachable goal is as close as the shell allows;
     - ``singular``: "inverse" met cond(J) > 10¹⁰;
     - ``max_iter``: ``last`` is set and nothing else applies.
+
+    ``scale`` measures the joints in their own units, as for the step (see
+    :func:`~lecture_lib.ik.steps.step_within_limits`).
     """
+    if scale is not None:
+        J = J * scale
     grad = matvec(transposed(J), r)  # Jᵀ(g − e) = −∇ ½‖g − e‖²
     if chain.has_limits:
         grad = np.where(pinned_joints(phi, grad, chain.lower, chain.upper), 0.0, grad)
-    stationary = dot(grad, grad) <= 1e-24 * sum_of_squares(J) * np.square(error)
+    stationary = dot(grad, grad) <= 1e-24 * sum_of_squares(J) * dot(r, r)
     stuck = stationary | (since >= patience) | (beyond & (error <= floor))
-    code = np.where(error <= tol, CONVERGED,
+    done = (error <= tol) & (angle <= angle_tol)
+    code = np.where(done, CONVERGED,
                     np.where(stuck, np.where(beyond, UNREACHABLE, STALLED), GO_ON))
     if method == "inverse":
         code = np.where((code == GO_ON) & ~(np.linalg.cond(J) < SINGULAR_COND), SINGULAR, code)
