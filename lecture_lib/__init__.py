@@ -11,9 +11,10 @@ ipywidgets) are imported on first use, so ``import lecture_lib`` stays quick.
 """
 
 from importlib import import_module
+from types import ModuleType
 
-from . import robots
-from .chain import Chain, Hinge, PlanarArm, Slider, planar_arm
+from . import ik, robots, transforms
+from .chain import Chain, Hinge, Kinematics, PlanarArm, Slider, planar_arm
 from .derivatives import (
     ErrorStudy,
     default_step,
@@ -23,7 +24,16 @@ from .derivatives import (
 )
 from .descent import DescentResult, gradient_descent
 from .ik import IKBatchResult, IKResult, solve_ik, solve_ik_batch
-from .transforms import rotation, transform_direction, transform_point, translation
+from .transforms import (
+    goal_frame,
+    rotation,
+    rotation_from_vector,
+    rotation_vector,
+    rpy_rotation,
+    transform_direction,
+    transform_point,
+    translation,
+)
 
 __version__ = "0.1.0"
 
@@ -34,27 +44,34 @@ __all__ = [
     "Hinge",
     "IKBatchResult",
     "IKResult",
+    "Kinematics",
     "PlanarArm",
     "Slider",
     "default_step",
     "derivative",
     "finite_difference_error",
+    "goal_frame",
     "gradient_descent",
+    "ik",
     "numerical_jacobian",
     "planar_arm",
     "robots",
     "rotation",
+    "rotation_from_vector",
+    "rotation_vector",
+    "rpy_rotation",
     "solve_ik",
     "solve_ik_batch",
     "transform_direction",
     "transform_point",
+    "transforms",
     "translation",
 ]
 
 _LAZY = ("plotting", "widgets")
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> ModuleType:
     if name in _LAZY:
         return import_module(f".{name}", __name__)
     raise AttributeError(f"module 'lecture_lib' has no attribute {name!r}")

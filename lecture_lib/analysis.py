@@ -1,42 +1,20 @@
 """Numbers the figures show that are not kinematics or solvers themselves.
 
-The manipulability ellipse of a Jacobian, where a chain's base is and how far it reaches,
-which solution a solve from a start pose ended in, and the derivatives of a planar path.
+The manipulability ellipse of a Jacobian, which solution a solve from a start pose ended
+in, and the derivatives of a planar path. (Where a chain's base is and how far it reaches
+are the chain's own: :attr:`Chain.base`, :attr:`Chain.reach`, :attr:`Chain.shell`.)
 Plotting and widgets draw these; nothing here draws (numpy and the library's math only).
-Every chain is used through its public API: ``dof``, ``lower``/``upper``,
-``joint_positions``, ``end_effector``, ``jacobian``, ``joint_axes``, ``e_size``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import FloatArray
 from .derivatives import numerical_jacobian
-
-FloatArray = NDArray[np.float64]
-
-
-class ChainLike(Protocol):
-    """What the figures need of a chain (a ``Chain`` or a ``planar_arm``)."""
-
-    e_size: int
-    lower: NDArray[np.float64]
-    upper: NDArray[np.float64]
-
-    @property
-    def dof(self) -> int: ...
-
-    def end_effector(self, phi: ArrayLike) -> NDArray[np.float64]: ...
-
-    def jacobian(self, phi: ArrayLike) -> NDArray[np.float64]: ...
-
-    def joint_positions(self, phi: ArrayLike) -> NDArray[np.float64]: ...
-
-    def joint_axes(self, phi: ArrayLike) -> NDArray[np.float64]: ...
 
 
 # --- the manipulability ellipse -----------------------------------------------------------
@@ -111,82 +89,6 @@ def manipulability_ellipse(J: ArrayLike, center: ArrayLike, n: int = 121) -> Flo
 def smallest_singular_value(J: ArrayLike) -> float:
     """σ_min of J: 0 at a singular pose, the length of the ellipse's shortest semi-axis."""
     return float(np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)[-1])
-
-
-# --- where a chain is: its base, its reach, a valid default pose --------------------------
-def rest_pose(chain: ChainLike) -> FloatArray:
-    """Φ = 0 moved into the joint limits (each φᵢ clipped to [lowerᵢ, upperᵢ])."""
-    phi: FloatArray = np.clip(np.zeros(chain.dof), chain.lower, chain.upper)
-    return phi
-
-
-def base(chain: ChainLike) -> FloatArray:
-    """r'₁, the first pivot, which no joint moves: shape (N,)."""
-    point: FloatArray = np.array(chain.joint_positions(rest_pose(chain))[0], dtype=float)
-    return point
-
-
-def _segment(chain: ChainLike, phi: FloatArray, i: int) -> float:
-    points = chain.joint_positions(phi)
-    return float(np.linalg.norm(points[i + 1] - points[i]))
-
-
-def reach(chain: ChainLike, rtol: float = 1e-9) -> float:
-    """An upper bound on ``|e − base|`` over every pose within the limits.
-
-    Segment i (pivot r'ᵢ to r'ᵢ₊₁, the last to e) has a length that depends on φᵢ alone:
-    a hinge turns it (constant length), a slider slides along it. By the triangle
-    inequality |e − r'₁| is at most the sum of the segments' longest lengths; a slider's
-    longest is at one end of its travel (the length is convex in φᵢ), and ``inf`` for a
-    slider without limits.
-
-    Parameters
-    ----------
-    chain : Chain
-    rtol : float
-        Relative change of a segment's length under a unit move that tells a slider.
-
-    Returns
-    -------
-    float
-
-    Examples
-    --------
-    >>> from lecture_lib import planar_arm
-    >>> reach(planar_arm([1.0, 0.8, 0.6]))
-    2.4
-    """
-    phi0 = rest_pose(chain)
-    total = 0.0
-    for i in range(chain.dof):
-        length = _segment(chain, phi0, i)
-        lengths = [length]
-        for limit, probe in ((chain.lower[i], phi0[i] - 1.0), (chain.upper[i], phi0[i] + 1.0)):
-            moved = phi0.copy()
-            moved[i] = limit if np.isfinite(limit) else probe
-            lengths.append(_segment(chain, moved, i))
-            if not np.isfinite(limit) and abs(lengths[-1] - length) > rtol * max(length, 1.0):
-                return float("inf")  # a slider without this limit slides on forever
-        total += max(lengths)
-    return total
-
-
-def workspace_radii(chain: ChainLike) -> tuple[float, float]:
-    """(inner, outer) radii of a hinge arm's workspace, an annulus about its base.
-
-    With segment lengths lᵢ, outer = Σ lᵢ and inner = max(0, 2 max lᵢ − Σ lᵢ): goals
-    between the two circles can be reached (ignoring joint limits).
-
-    Examples
-    --------
-    >>> from lecture_lib import planar_arm
-    >>> workspace_radii(planar_arm([1.0, 0.4]))
-    (0.6, 1.4)
-    """
-    phi0 = rest_pose(chain)
-    lengths = np.array([_segment(chain, phi0, i) for i in range(chain.dof)])
-    outer = float(lengths.sum())
-    return max(0.0, 2.0 * float(lengths.max()) - outer), outer
 
 
 # --- basins of convergence ----------------------------------------------------------------

@@ -64,7 +64,8 @@ def test_ellipse_axes_of_a_singular_J():
 @pytest.mark.parametrize("chain", [ll.planar_arm([1.0, 0.8, 0.6]), spatial_chain(),
                                    ll.robots.panda(limits=True)], ids=["planar", "slider", "panda"])
 def test_reach_bounds_every_pose_and_base_is_fixed(chain, rng):
-    reach, base = analysis.reach(chain), analysis.base(chain)
+    """The figures frame a chain by its reach about its base: both must hold for every pose."""
+    reach, base = chain.reach, chain.base[: chain.e_size]
     phis = chain.sample_phi(rng, 500)
     for phi in phis:
         points = chain.joint_positions(phi)
@@ -78,23 +79,9 @@ def test_reach_bounds_every_pose_and_base_is_fixed(chain, rng):
 def test_reach_of_a_slider_is_at_the_end_of_its_travel():
     chain = ll.Chain([ll.Slider(offset=(0, 0, 0), axis=(1, 0, 0), limits=(-0.5, 2.0))],
                      tip=(1.0, 0, 0))
-    assert analysis.reach(chain) == pytest.approx(3.0)  # |1 + 2|
+    assert chain.reach == pytest.approx(3.0)  # |1 + 2|
     free = ll.Chain([ll.Hinge(), ll.Slider(offset=(1, 0, 0), axis=(0, 1, 0))], tip=(0, 0, 0))
-    assert analysis.reach(free) == np.inf
-
-
-def test_rest_pose_lies_within_the_limits():
-    arm = ll.planar_arm([1.0, 1.0], limits=[(0.2, 1.0), (-2.0, -0.5)])
-    np.testing.assert_array_equal(analysis.rest_pose(arm), [0.2, -0.5])
-
-
-@pytest.mark.parametrize(("lengths", "radii"), [([1.0, 0.4], (0.6, 1.4)), ([1.0, 1.0], (0.0, 2.0)),
-                                                ([0.5, 2.0, 0.5], (1.0, 3.0))])
-def test_workspace_radii(lengths, radii, rng):
-    arm = ll.planar_arm(lengths)
-    assert analysis.workspace_radii(arm) == pytest.approx(radii)
-    distances = np.linalg.norm([arm.end_effector(p) for p in arm.sample_phi(rng, 300)], axis=1)
-    assert radii[0] - 1e-12 <= distances.min() and distances.max() <= radii[1] + 1e-12
+    assert free.reach == np.inf
 
 
 def test_basin_labels_classes():

@@ -33,7 +33,7 @@ def test_dls_from_zero_reaches_99_percent_of_reachable_goals(name):
 def test_other_methods_on_what_they_are_good_at(name, method, rate, max_iter):
     chain = CHAINS[name]()
     goals = reachable_goals(chain, 200, seed=2)
-    rs = ll.solve_ik_batch(chain, goals, method=method, max_iter=max_iter)
+    rs = ll.solve_ik_batch(chain, goals, method=method, max_iter=max_iter, restarts=0)
     assert measured_success(chain, rs, goals) >= rate
 
 
@@ -166,8 +166,11 @@ def test_goal_already_reached_takes_no_step():
 
 def test_max_iter_bounds_the_loop():
     arm = ll.planar_arm([1.0] * 6)
-    r = ll.solve_ik(arm, [2.0, 3.0], method="transpose", max_iter=3)
+    r = ll.solve_ik(arm, [2.0, 3.0], method="transpose", max_iter=3, restarts=0)
     assert r.iterations <= 3 and r.status in ("max_iter", "converged")
+    # with restarts, each descent has max_iter steps, plus one jump per restart
+    r = ll.solve_ik(arm, [2.0, 3.0], method="transpose", max_iter=3, restarts=4)
+    assert r.iterations <= 3 + r.restarts * (3 + 1) and r.restarts == 4
 
 
 def test_slider_chain_reaches_along_its_axis():
@@ -190,8 +193,10 @@ def test_results_read_well():
 def test_restarts_rescue_a_stalled_start():
     arm = ll.planar_arm([1.0, 1.0])
     # stretched along x with the goal on x: J^T (g - e) = 0, no first-order step helps
-    stuck = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0])
+    stuck = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0], restarts=0)  # the lecture's loop
     assert stuck.status == "stalled" and stuck.restarts == 0
+    default = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0])  # restarts by default
+    assert default.status == "converged" and default.restarts >= 1
     r = ll.solve_ik(arm, [1.2, 0.0], phi0=[0.0, 0.0], restarts=3)
     assert r.status == "converged" and r.restarts >= 1
     np.testing.assert_allclose(arm.end_effector(r.phi), [1.2, 0.0], atol=1e-6)

@@ -125,7 +125,8 @@ def test_ik_demo_path_is_the_solver_history(method):
     demo = widgets.ik_demo(arm, phi0=phi0, max_iter=60)
     assert_controls_in_range(demo)
     demo.set(goal_x=0.6, goal_y=1.3, beta=0.4, method=method)
-    r = ll.solve_ik(arm, [0.6, 1.3], phi0=phi0, method=method, beta=0.4, tol=1e-6, max_iter=60)
+    r = ll.solve_ik(arm, [0.6, 1.3], phi0=phi0, method=method, beta=0.4, tol=1e-6, max_iter=60,
+                    restarts=0)
     step = demo.controls["step"]
     assert step.max == r.iterations and step.value == r.iterations  # follows the last step
     for k in sorted({0, 1, r.iterations // 2, r.iterations}):

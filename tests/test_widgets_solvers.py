@@ -32,7 +32,7 @@ def test_each_method_draws_solve_ik_arm_and_errors(demo, goal):
     assert list(demo.artists["arms"]) == ["transpose", "pinv", "dls", "ccd"]
     np.testing.assert_allclose(np.column_stack(demo.artists["goal"].get_data()), [goal])
     for method, artists in demo.artists["arms"].items():
-        r = ll.solve_ik(arm, goal, phi0=phi0, method=method)
+        r = ll.solve_ik(arm, goal, phi0=phi0, method=method, restarts=0)
         drawn = np.column_stack(artists["links"].get_data())
         np.testing.assert_allclose(drawn, arm.joint_positions(r.phi), atol=1e-12)
         x, y = demo.artists["curves"][method].get_data()
@@ -49,7 +49,7 @@ def test_square_arm_includes_inverse_and_custom_methods():
     d = ll.widgets.ik_methods_demo(arm, goal_x=1.0, goal_y=1.0)
     assert list(d.artists["arms"]) == ["inverse", "transpose", "pinv", "dls", "ccd"]
     d.set(goal_x=0.5, goal_y=1.2)
-    r = ll.solve_ik(arm, [0.5, 1.2], phi0=[0.4, 0.4], method="inverse")
+    r = ll.solve_ik(arm, [0.5, 1.2], phi0=[0.4, 0.4], method="inverse", restarts=0)
     np.testing.assert_allclose(np.column_stack(d.artists["arms"]["inverse"]["links"].get_data()),
                                arm.joint_positions(r.phi))
     d2 = ll.widgets.ik_methods_demo(arm, methods=["dls"])

@@ -13,14 +13,15 @@ from .formatting import fmt
 from .tasks import Case, FloatArray, Task, case_label
 
 EXERCISE = "05_ik_loop"
-#: The library clamps |Δe| to keep far goals safe; the lecture's plain loop does not.
+#: The library clamps |Δe| to keep far goals safe, and restarts a stalled descent; the
+#: lecture's plain loop does neither.
 NO_CLAMP = 1e9
 
 
 def _lib_step(arm: PlanarArm, phi: FloatArray, goal: FloatArray,
               beta: float) -> FloatArray | None:
     r = solve_ik(arm, goal, phi0=phi, method="inverse", beta=beta, tol=1e-300, max_iter=1,
-                 max_step=NO_CLAMP)
+                 max_step=NO_CLAMP, restarts=0)
     return r.phis[1] if len(r.phis) > 1 else None
 
 
@@ -99,7 +100,7 @@ def loop_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
     for lengths, phi, goal, beta, tol, max_iter, about in draws:
         arm = planar_arm(lengths)
         r = solve_ik(arm, goal, phi0=phi, method="inverse", beta=beta, tol=tol,
-                     max_iter=max_iter, max_step=NO_CLAMP)
+                     max_iter=max_iter, max_step=NO_CLAMP, restarts=0)  # the plain loop
         if r.status not in ("converged", "max_iter"):  # a singular J: not the plain loop
             continue
         cases.append(Case(

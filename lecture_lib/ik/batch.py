@@ -14,7 +14,7 @@ from .._validation import FloatArray
 from ..chain import Chain
 from .goals import Goal, as_goal
 from .results import Attempt, IKBatchResult
-from .settings import Settings, restart_pose, settings, start_poses
+from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
 
@@ -99,7 +99,7 @@ def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None
                    method: str = "dls", beta: float = 1.0, tol: float = 1e-6,
                    max_iter: int = 200, *, angle_tol: float = 1e-6,
                    damping: float | None = None,
-                   max_step: float | None = None, patience: int = 10, restarts: int = 0,
+                   max_step: float | None = None, patience: int = 10, restarts: int = RESTARTS,
                    seed: int = 0) -> IKBatchResult:
     """:func:`~lecture_lib.ik.solve_ik` for many goals at once, vectorized over the goals.
 

@@ -20,6 +20,10 @@ from .steps import STEPS, StepRule, adaptive_damping
 
 METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
 
+#: Random restarts by default: with 20, "dls" from the default start reaches >= 99.5 % of
+#: reachable goals on every reference robot; restarts=0 is the lecture's plain loop.
+RESTARTS = 20
+
 
 @dataclass(frozen=True)
 class Settings:

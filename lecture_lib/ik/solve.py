@@ -19,7 +19,7 @@ from .._validation import FloatArray
 from ..chain import Chain
 from .goals import Goal, as_goal
 from .results import IKResult
-from .settings import Settings, restart_pose, settings, start_poses
+from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import (
     CONVERGED,
@@ -84,7 +84,7 @@ def with_restarts(chain: Chain, goal: Goal, phi0: FloatArray, s: Settings) -> IK
 def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, method: str = "dls",
              beta: float = 1.0, tol: float = 1e-6, max_iter: int = 200, *,
              angle_tol: float = 1e-6, damping: float | None = None,
-             max_step: float | None = None, patience: int = 10, restarts: int = 0,
+             max_step: float | None = None, patience: int = 10, restarts: int = RESTARTS,
              seed: int = 0) -> IKResult:
     """Move the end effector to ``goal``: the lecture's basic Jacobian IK loop.
 
@@ -92,8 +92,10 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     ----------
     chain : Chain
         What to move (a :class:`~lecture_lib.chain.Chain` or a ``planar_arm``).
-    goal : array_like, shape (N,)
-        g, where the end effector should go (N = 3, or 2 for a planar arm).
+    goal : array_like, shape (N,) or (4, 4)
+        g, where the end effector should go (N = 3, or 2 for a planar arm); or a 4x4 goal
+        frame (see :func:`~lecture_lib.transforms.goal_frame`) for the full pose, the
+        lecture's 6-DOF e (for a planar arm, x, y and the angle about z).
     phi0 : array_like, shape (M,), optional
         The start pose, within the joint limits. Default: zeros (or the limits' middle).
     method : {"dls", "pinv", "transpose", "inverse", "ccd"}
@@ -107,7 +109,10 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     beta : float
         β, the step scale, 0 < β <= 1: Δe = β (g − e).
     tol : float
-        Stop when ``||g - e|| <= tol``.
+        Stop when ``||g - e|| <= tol`` (the position; a length in the chain's units).
+    angle_tol : float
+        For a goal frame, also ``angle_error <= angle_tol`` (radians): the angle of the
+        turn R_g R_eᵀ still to make.
     max_iter : int
         At most this many iterations.
     damping : float, optional
@@ -122,13 +127,17 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     restarts : int
         When a descent ends ``"stalled"`` or ``"max_iter"``, try again up to this many times
         from random poses within the joint limits (each try has ``max_iter`` iterations);
-        the best pose of all tries is returned. 0 (the default) is the lecture's plain loop.
+        the best pose of all tries is returned. Default 20 (:data:`RESTARTS`): a descent
+        that stalls against a joint limit or in a local minimum gets another chance, so the
+        default reaches almost every reachable goal. ``restarts=0`` is the lecture's plain
+        loop, one descent from ``phi0``: use it to watch the method itself.
     seed : int
         Seeds the restart poses, together with the goal and ``phi0``.
 
     Returns
     -------
     IKResult
+        For a goal frame also ``angle_error`` and ``angle_errors`` (radians).
 
     Notes
     -----
@@ -137,6 +146,11 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     method's stand-in for :math:`J^{-1}`); :math:`\\Phi \\leftarrow \\Phi + \\Delta\\Phi`,
     clamped into the joint limits (a joint pinned at a limit drops out of J for that step);
     then forward kinematics gives the new e.
+
+    Every default with units comes from the chain's own length L (its reach), so a robot
+    given in millimetres behaves as in metres: ``max_step`` = L/4, λ₀ = L/1000, a slider's
+    column of J is measured per L of travel, and a full pose's orientation rows are scaled
+    by L (one radian weighs as much as L), so neither part of e dominates.
 
     Examples
     --------
@@ -147,6 +161,14 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     ('converged', True)
     >>> solve_ik(arm, goal=[3.0, 0.5]).status
     'unreachable'
+
+    A full pose, position and orientation, for a six-joint arm:
+
+    >>> from lecture_lib.robots import ur5
+    >>> from lecture_lib.transforms import goal_frame
+    >>> r = solve_ik(ur5(), goal_frame([0.4, 0.2, 0.3], rpy=[np.pi, 0.0, 0.0]))
+    >>> r.status, r.error < 1e-6, r.angle_error < 1e-6
+    ('converged', True, True)
     """
     pose = np.ndim(goal) == 2
     s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,

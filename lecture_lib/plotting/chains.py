@@ -21,7 +21,7 @@ from matplotlib.typing import ColorType
 from numpy.typing import ArrayLike
 
 from .. import analysis
-from ..analysis import ChainLike
+from ..chain import Chain
 from .common import (
     FloatArray,
     as_points,
@@ -37,13 +37,13 @@ from .common import (
 
 
 # --- the chain and its shadow -------------------------------------------------------------
-def _chain_points(ax: Axes, chain: ChainLike, phi: ArrayLike) -> FloatArray:
+def _chain_points(ax: Axes, chain: Chain, phi: ArrayLike) -> FloatArray:
     """``chain.joint_positions(phi)`` in the axes' dimension: (M + 1, 3) on 3-D axes, else
     the xy-plane, (M + 1, 2)."""
     return in_axes_dim(ax, chain.joint_positions(phi))
 
 
-def draw_chain(ax: Axes, chain: ChainLike, phi: ArrayLike, *, color: ColorType = "C0",
+def draw_chain(ax: Axes, chain: Chain, phi: ArrayLike, *, color: ColorType = "C0",
                linewidth: float = 3.0, markersize: float = 7.0, alpha: float = 1.0,
                label: str | None = None, base: bool = True, tip: bool = True,
                zorder: float = 3) -> dict[str, Line2D]:
@@ -109,7 +109,7 @@ def draw_chain(ax: Axes, chain: ChainLike, phi: ArrayLike, *, color: ColorType =
     return artists
 
 
-def update_chain(artists: dict[str, Line2D], chain: ChainLike, phi: ArrayLike) -> FloatArray:
+def update_chain(artists: dict[str, Line2D], chain: Chain, phi: ArrayLike) -> FloatArray:
     """Move the artists of :func:`draw_chain` to pose ``phi``, in place.
 
     Parameters
@@ -134,7 +134,7 @@ def update_chain(artists: dict[str, Line2D], chain: ChainLike, phi: ArrayLike) -
     return points
 
 
-def draw_shadow(ax: Axes, chain: ChainLike, phi: ArrayLike, *, color: ColorType = "0.75",
+def draw_shadow(ax: Axes, chain: Chain, phi: ArrayLike, *, color: ColorType = "0.75",
                 linewidth: float = 2.0, **options: Any) -> Line2D:
     """The chain's shadow on the floor of an Axes3D: its vertices with z set to the lowest z.
 
@@ -152,14 +152,14 @@ def draw_shadow(ax: Axes, chain: ChainLike, phi: ArrayLike, *, color: ColorType 
     return line
 
 
-def update_shadow(line: Line2D, chain: ChainLike, phi: ArrayLike) -> None:
+def update_shadow(line: Line2D, chain: Chain, phi: ArrayLike) -> None:
     """Move the shadow of :func:`draw_shadow` to pose ``phi``."""
     points = as_xyz(chain.joint_positions(phi)).copy()
     points[:, 2] = line.axes.get_zlim()[0]  # type: ignore[union-attr]
     set_line(line, points)
 
 
-def frame_chain(ax: Axes, chain: ChainLike, *, margin: float = 0.15, grid: bool = True) -> None:
+def frame_chain(ax: Axes, chain: Chain, *, margin: float = 0.15, grid: bool = True) -> None:
     """Fix the axes' limits so ``chain`` fits in every pose, with equal scales.
 
     The limits are a box of half-width ``reach + margin`` about the base (in 3-D a cube,
@@ -170,13 +170,12 @@ def frame_chain(ax: Axes, chain: ChainLike, *, margin: float = 0.15, grid: bool 
     ax : matplotlib.axes.Axes or Axes3D
     chain : Chain
     margin : float
-        Extra room beyond the chain's reach (:func:`~lecture_lib.analysis.reach`), in chain
-        units.
+        Extra room beyond the chain's reach (``chain.reach``), in chain units.
     grid : bool
     """
-    reach = analysis.reach(chain)
+    reach = chain.reach
     half = (reach if np.isfinite(reach) else 2.0) + margin
-    base = analysis.base(chain)
+    base = chain.base
     ax.set_xlim(base[0] - half, base[0] + half)
     ax.set_ylim(base[1] - half, base[1] + half)
     ax.set_xlabel("x")
@@ -192,11 +191,11 @@ def frame_chain(ax: Axes, chain: ChainLike, *, margin: float = 0.15, grid: bool 
         ax.grid(grid, alpha=0.3)
 
 
-def draw_workspace(ax: Axes, chain: ChainLike, *, inner: bool = True, n: int = 181,
+def draw_workspace(ax: Axes, chain: Chain, *, inner: bool = True, n: int = 181,
                    **options: Any) -> list[Line2D]:
     """The circles about the base that bound a hinge arm's workspace (seen from above).
 
-    Radii from :func:`~lecture_lib.analysis.workspace_radii`: the outer circle, the reach;
+    Radii from :attr:`Chain.shell <lecture_lib.chain.Chain.shell>`: the outer circle, the reach;
     with ``inner``, also the inner one (when it is not a point), inside which no goal can
     be reached.
 
@@ -206,8 +205,8 @@ def draw_workspace(ax: Axes, chain: ChainLike, *, inner: bool = True, n: int = 1
         The outer circle, then the inner one.
     """
     t = np.linspace(0.0, 2.0 * np.pi, n)
-    center = analysis.base(chain)
-    radius_in, radius_out = analysis.workspace_radii(chain)
+    center = chain.base
+    radius_in, radius_out = chain.shell
     radii = [radius_out] + ([radius_in] if inner and radius_in > 0 else [])
     return [ax.plot(center[0] + r * np.cos(t), center[1] + r * np.sin(t), **options)[0]
             for r in radii]
@@ -376,7 +375,7 @@ def update_vectors(artists: VectorArtists, starts: ArrayLike, vectors: ArrayLike
 
 
 # --- the Jacobian: its columns and its ellipse --------------------------------------------
-def draw_jacobian_columns(ax: Axes, chain: ChainLike, phi: ArrayLike, *, scale: float = 1.0,
+def draw_jacobian_columns(ax: Axes, chain: Chain, phi: ArrayLike, *, scale: float = 1.0,
                           labels: bool = True,
                           colors: Sequence[ColorType] | None = None) -> VectorArtists:
     """The columns ∂e/∂φᵢ of ``chain.jacobian(phi)`` as arrows at the end effector.
@@ -417,7 +416,7 @@ def draw_jacobian_columns(ax: Axes, chain: ChainLike, phi: ArrayLike, *, scale: 
     return _show_vectors(ax, artists)
 
 
-def update_jacobian_columns(artists: VectorArtists, chain: ChainLike, phi: ArrayLike, *,
+def update_jacobian_columns(artists: VectorArtists, chain: Chain, phi: ArrayLike, *,
                             scale: float = 1.0) -> FloatArray:
     """Move the arrows of :func:`draw_jacobian_columns` to pose ``phi``; returns J."""
     e, J = chain.end_effector(phi), np.asarray(chain.jacobian(phi), dtype=float)

@@ -21,10 +21,10 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
-from ..analysis import ChainLike
+from ..chain import Chain
 from ..plotting import png_bytes
 
-AnyChain = TypeVar("AnyChain", bound=ChainLike)
+AnyChain = TypeVar("AnyChain", bound=Chain)
 
 #: What a demo's ``update(**values)`` returns: the readout's HTML and the state.
 View = tuple[str, dict[str, Any]]
@@ -123,7 +123,7 @@ def check_chain(chain: AnyChain, e_size: int) -> AnyChain:
     return chain
 
 
-def pose(chain: ChainLike, phi: ArrayLike | None, default: Sequence[float] = (),
+def pose(chain: Chain, phi: ArrayLike | None, default: Sequence[float] = (),
          name: str = "phi") -> NDArray[np.float64]:
     """``phi`` checked as a finite pose of shape (M,), or the default pose.
 

@@ -15,14 +15,13 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 from .. import analysis, plotting
-from ..analysis import ChainLike
 from ..chain import Chain, Hinge, planar_arm
 from .base import Demo, View, check_chain, matrix_html, pose, slider, vector_text
 
 Pose = NDArray[np.float64]
 
 
-def joint_sliders(chain: ChainLike, phi: ArrayLike) -> dict[str, Any]:
+def joint_sliders(chain: Chain, phi: ArrayLike) -> dict[str, Any]:
     """One slider ``phi1`` … ``phiM`` per joint, over its limits (default [-π, π])."""
     phi = np.asarray(phi, dtype=float)
     controls = {}
@@ -34,7 +33,7 @@ def joint_sliders(chain: ChainLike, phi: ArrayLike) -> dict[str, Any]:
     return controls
 
 
-def chain_figure(chain: ChainLike, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
+def chain_figure(chain: Chain, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
     """A figure with one axes framed for ``chain``: 3-D for a spatial chain."""
     kw: dict[str, Any] = {}
     spatial = chain.e_size == 3
@@ -44,7 +43,7 @@ def chain_figure(chain: ChainLike, figsize: tuple[float, float]) -> tuple[Figure
     fig, ax = plotting.new_figure(figsize=figsize, **kw)
     # in 3-D, a box a little smaller than the full reach: the chain shows larger, and only
     # a (nearly) stretched pose pokes out of it
-    reach = analysis.reach(chain)
+    reach = chain.reach
     reach = reach if np.isfinite(reach) else 2.0
     plotting.frame_chain(ax, chain, margin=-0.2 * reach if spatial else 0.15)
     if spatial:
@@ -52,7 +51,7 @@ def chain_figure(chain: ChainLike, figsize: tuple[float, float]) -> tuple[Figure
     return fig, ax
 
 
-def chain_demo(chain: ChainLike, phi: Pose, *, title: str, figsize: tuple[float, float],
+def chain_demo(chain: Chain, phi: Pose, *, title: str, figsize: tuple[float, float],
                draw: Callable[[Axes, Pose], dict[str, Any]],
                update: Callable[[Pose], View]) -> Demo:
     """A demo with one slider per joint: ``draw(ax, phi)`` makes the artists once,
@@ -67,7 +66,7 @@ def chain_demo(chain: ChainLike, phi: Pose, *, title: str, figsize: tuple[float,
     return Demo(fig, artists, joint_sliders(chain, phi), on_values, title=title)
 
 
-def fk_demo(chain: ChainLike | None = None, phi: ArrayLike | None = None,
+def fk_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
             title: str = "forward kinematics") -> Demo:
     """Forward kinematics e = f(Φ): one slider per joint, the chain drawn, e in the readout.
 
@@ -94,7 +93,7 @@ def fk_demo(chain: ChainLike | None = None, phi: ArrayLike | None = None,
     >>> print(demo.set(phi2=1.5).state["e"].round(3))
     [1.071 0.997]
     """
-    arm: ChainLike = planar_arm([1.0, 0.8, 0.6]) if chain is None else chain
+    arm: Chain = planar_arm([1.0, 0.8, 0.6]) if chain is None else chain
     spatial = arm.e_size == 3
     artists: dict[str, Any] = {}
 
@@ -116,7 +115,7 @@ def fk_demo(chain: ChainLike | None = None, phi: ArrayLike | None = None,
                       figsize=(5.0, 4.5) if spatial else (5.0, 4.0))
 
 
-def jacobian_demo(chain: ChainLike | None = None, phi: ArrayLike | None = None,
+def jacobian_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                   scale: float = 0.5, singular_tol: float = 0.05,
                   title: str = "columns of J (× 0.5) and its ellipse") -> Demo:
     """A planar arm's Jacobian: its columns ∂e/∂φᵢ as arrows at e, and its ellipse.
@@ -188,7 +187,7 @@ def _four_hinge_arm() -> Chain:
                   Hinge(offset=(0.8, 0, 0), axis=(0, 0, 1))], tip=(0.5, 0, 0))
 
 
-def jacobian3d_demo(chain: ChainLike | None = None, phi: ArrayLike | None = None,
+def jacobian3d_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                     axis_length: float = 0.5, scale: float = 0.5,
                     title: str = "the Jacobian in 3-D") -> Demo:
     """A spatial chain's geometric Jacobian: world axes at the pivots, columns at e.

@@ -10,7 +10,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import plotting
-from ..analysis import FloatArray, path_derivatives
+from .._validation import FloatArray
+from ..analysis import path_derivatives
 from ..derivatives import derivative
 from ..descent import gradient_descent
 from .base import Demo, View, int_slider, slider

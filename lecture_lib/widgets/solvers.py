@@ -13,10 +13,10 @@ import numpy as np
 from matplotlib.colors import to_hex
 from numpy.typing import ArrayLike
 
-from .. import analysis, plotting
-from ..analysis import ChainLike, FloatArray
+from .. import plotting
+from .._validation import FloatArray
 from ..chain import Chain, planar_arm
-from ..ik import solve_ik
+from ..ik import default_phi0, solve_ik
 from .base import Demo, View, check_chain, int_slider, pose, slider, toggle, vector_text
 from .chains import chain_figure
 
@@ -44,7 +44,7 @@ def _goal(values: dict[str, Any]) -> FloatArray:
     return np.array([values[f"goal_{axis}"] for axis in "xyz" if f"goal_{axis}" in values])
 
 
-def _planar_methods(chain: ChainLike, methods: Sequence[str] | None) -> list[str]:
+def _planar_methods(chain: Chain, methods: Sequence[str] | None) -> list[str]:
     """The methods a planar demo offers: "inverse" only for a square J."""
     square = chain.dof == chain.e_size
     return [m for m in (DEMO_METHODS if methods is None else methods)
@@ -90,7 +90,7 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
     arm = check_chain(planar_arm([1.0, 0.8]) if chain is None else chain, 2)
     methods = _planar_methods(arm, None)
     start = pose(arm, phi0, default=(-0.3, 1.2), name="phi0")
-    reach = analysis.reach(arm)
+    reach = arm.reach
     lim = 1.15 * reach
     controls = {
         **goal_sliders([goal_x, goal_y], -lim, lim),
@@ -128,7 +128,7 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
         if key not in last:  # the scrubber moves often: solve once per goal, β and method
             last.clear()
             last[key] = solve_ik(arm, goal, phi0=start, method=method, beta=beta, tol=tol,
-                                 max_iter=max_iter)
+                                 max_iter=max_iter, restarts=0)  # the lecture's plain loop
         return last[key]
 
     def update(**values: Any) -> View:
@@ -193,7 +193,7 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
     arm = check_chain(planar_arm([1.0, 0.8, 0.6]) if chain is None else chain, 2)
     names = _planar_methods(arm, None) if methods is None else list(methods)
     start = pose(arm, phi0, name="phi0")
-    lim = 1.1 * analysis.reach(arm)
+    lim = 1.1 * arm.reach
     controls = goal_sliders([goal_x, goal_y], -lim, lim, css="goal-{}",
                             description="goal {}")
 
@@ -221,7 +221,8 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
     def update(**values: float) -> View:
         goal = _goal(values)
         plotting.update_points(goal_marker, goal)
-        results = {m: solve_ik(arm, goal, phi0=start, method=m, tol=tol, max_iter=max_iter)
+        results = {m: solve_ik(arm, goal, phi0=start, method=m, tol=tol, max_iter=max_iter,
+                                restarts=0)
                    for m in names}
         for m, r in results.items():
             plotting.update_chain(arms[m], arm, r.phi)
@@ -281,7 +282,7 @@ def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
         chain = panda(limits=True)
         phi = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785] if phi is None else phi
     arm = check_chain(chain, 3)
-    start = analysis.rest_pose(arm) if phi is None else pose(arm, phi)
+    start = default_phi0(arm) if phi is None else pose(arm, phi)
     e0 = arm.end_effector(start)
     fig, ax = chain_figure(arm, (5.0, 4.5))
     ax.set_title(title)
@@ -291,14 +292,15 @@ def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
         "trail": plotting.draw_points(ax, e0, connect=True, color="C2", linewidth=1,
                                       alpha=0.6),
     }
-    reach, base = analysis.reach(arm), analysis.base(arm)
+    reach, base = arm.reach, arm.base[: arm.e_size]
     controls = goal_sliders(np.round(e0, 2), np.round(base - reach, 2),
                             np.round(base + reach, 2))
     memory: dict[str, Any] = {"phi": start, "trail": [e0]}
 
     def update(**values: float) -> View:
         goal = _goal(values)
-        r = solve_ik(arm, goal, phi0=memory["phi"], method=method, max_iter=max_iter)
+        r = solve_ik(arm, goal, phi0=memory["phi"], method=method, max_iter=max_iter,
+                     restarts=0)  # follow from the last pose: no jumps
         memory["phi"] = r.phi  # warm start for the next move
         memory["trail"] = (memory["trail"] + [goal])[-200:]
         plotting.update_chain(artists["chain"], arm, r.phi)
