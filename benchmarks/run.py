@@ -124,6 +124,10 @@ def rtb_ets(chain):
     for axis, shift in zip("xyz", chain.tip, strict=True):
         if shift:
             ets.append(getattr(rtb.ET, f"t{axis}")(shift))
+    if not np.allclose(chain.tip_rotation, np.eye(3)):  # the end frame's fixed turn
+        turn = np.eye(4)
+        turn[:3, :3] = chain.tip_rotation
+        ets.append(rtb.ET.SE3(turn))
     ets = rtb.ETS(ets)
     lo = np.where(np.isfinite(chain.lower), chain.lower, -np.pi)
     hi = np.where(np.isfinite(chain.upper), chain.upper, np.pi)
@@ -179,6 +183,76 @@ def single_solves(n_goals):
                 print(row.line(ref=rows[0] if row is not rows[0] else None))
             summary[(name, start_name)] = rows
     return summary
+
+
+def pose_ok(chain, phis, frames):
+    """Full-pose success by FK: position within TOL and orientation within TOL radians."""
+    T = chain.end_frame(np.atleast_2d(phis))
+    position = np.linalg.norm(T[:, :3, 3] - frames[:, :3, 3], axis=1)
+    turn = ll.rotation_vector(frames[:, :3, :3] @ np.swapaxes(T[:, :3, :3], 1, 2))
+    inside = np.all((phis >= chain.lower - 1e-9) & (phis <= chain.upper + 1e-9), axis=1)
+    return (position <= TOL) & (np.linalg.norm(turn, axis=1) <= TOL) & inside
+
+
+def pose_solves(n_goals, batch_size):
+    """Full-pose goals (the lecture's 6-DOF e) on the Panda and the UR5."""
+    print("\n# Full-pose goals (4x4 frames): 1e-6 m and 1e-6 rad, success by FK inside the limits")
+    figures = {}
+    for name, chain in (("Panda (limits)", ll.robots.panda(limits=True)),
+                        ("UR5", ll.robots.ur5())):
+        phis = chain.sample_phi(np.random.default_rng(4), n_goals)
+        frames = chain.end_frame(phis)
+        start = np.tile(ll.ik.default_phi0(chain), (n_goals, 1))
+        header(f"{name}, {n_goals} reachable frames, fixed start")
+        rows = []
+        ets = rtb_ets(chain)
+        peers = [("lecture_lib solve_ik (dls)", _ours_pose(chain))]
+        if ets is not None:
+            for label, method in (("robotics-toolbox ikine_LM (Python)", ets.ikine_LM),
+                                  ("robotics-toolbox ik_LM (C++)", ets.ik_LM)):
+                peers.append((label, _rtb_pose(method)))
+        else:
+            print("  robotics-toolbox missing (pip install -e '.[bench]')")
+        for label, solver in peers:
+            times, found, iters = time_each(solver, frames, start)
+            row = Row(label, times, pose_ok(chain, found, frames), iters)
+            rows.append(row)
+            print(row.line(ref=rows[0] if row is not rows[0] else None))
+        t = time.perf_counter()
+        big = chain.sample_phi(np.random.default_rng(5), batch_size)
+        rs = ll.solve_ik_batch(chain, chain.end_frame(big), tol=TOL, angle_tol=TOL)
+        per_goal = (time.perf_counter() - t) / batch_size
+        ok = pose_ok(chain, rs.phi, chain.end_frame(big))
+        print(Row(f"solve_ik_batch N = {batch_size}", [per_goal], ok, rs.iterations,
+                  per_goal=True).line())
+        figures[name] = (rows, batch_size, per_goal)
+    print("\n# Targets for full poses (ratio = peer time / ours)")
+    for name, (rows, n, per_goal) in figures.items():
+        by = {row.name: row for row in rows}
+        python = by.get("robotics-toolbox ikine_LM (Python)")
+        cpp = by.get("robotics-toolbox ik_LM (C++)")
+        if python is not None:
+            ratio = python.median / rows[0].median
+            print(f"  {name:<16} single solve vs ikine_LM (Python) {ratio:6.2f}x "
+                  f"(target >= 2x: {'met' if ratio >= 2 else 'missed'})")
+        if cpp is not None:
+            print(f"  {name:<16} batch per goal at N = {n} {fmt(per_goal):>9} vs C++ ik_LM per "
+                  f"solve {fmt(cpp.median):>9} ({'met' if per_goal <= cpp.median else 'missed'})")
+
+
+def _ours_pose(chain):
+    def solve(T, q0):
+        r = ll.solve_ik(chain, T, phi0=q0, tol=TOL, angle_tol=TOL)
+        return r.phi, r.iterations
+    return solve
+
+
+def _rtb_pose(method):
+    def solve(T, q0):
+        # robotics-toolbox's tol bounds ½|e|² over position and angle: 1e-6 each
+        sol = method(T, q0=q0, tol=0.5 * TOL**2, joint_limits=True)
+        return np.asarray(sol.q), sol.iterations
+    return solve
 
 
 def targets(summary, per_goal):
@@ -310,6 +384,7 @@ def main(argv=None):
     summary = single_solves(n_goals)
     per_goal = batched(sizes)
     targets(summary, per_goal)
+    pose_solves(n_goals, sizes[-1])
     basins(100 if args.quick else 200)
     widget_latency()
     if not args.no_notebooks:

@@ -534,11 +534,17 @@ class Chain:
         """The end frame (4, 4) and the full-pose Jacobian (6, M) (planar: (3, M)) from one
         FK pass, what a full-pose IK iteration needs; with a leading B for a batch."""
         k = self.kinematics(phi)
+        return self._frame(k), self.jacobian_at(k, orientation=True)
+
+    def jacobian_at(self, k: Kinematics, orientation: bool = False) -> FloatArray:
+        """J from a forward-kinematics pass already made (:meth:`kinematics`): the columns
+        a'ᵢ × (e − r'ᵢ) (slider: a'ᵢ), and with ``orientation`` the rows a'ᵢ (slider: 0)."""
         n = self.e_size
-        rows = self._orientation_rows(k)
-        J = np.concatenate([self._columns(k)[..., :n, :], rows[..., 3 - self.angle_size:, :]],
-                           axis=-2)
-        return self._frame(k), J
+        columns = self._columns(k)[..., :n, :]
+        if not orientation:
+            return columns
+        rows = self._orientation_rows(k)[..., 3 - self.angle_size:, :]
+        return np.concatenate([columns, rows], axis=-2)
 
     @property
     def angle_size(self) -> int:
@@ -549,8 +555,7 @@ class Chain:
         """e (N,) and J (N, M) from one FK pass, what each IK iteration needs; for a batch
         of poses (B, M), shapes (B, N) and (B, N, M)."""
         k = self.kinematics(phi)
-        n = self.e_size
-        return k.e[..., :n], self._columns(k)[..., :n, :]
+        return k.e[..., : self.e_size], self.jacobian_at(k)
 
     def numerical_jacobian(self, phi: ArrayLike, h: float | None = None,
                            method: str = "central") -> FloatArray:

@@ -6,6 +6,8 @@ The lecture: "r transforms as a position [r_x r_y r_z 1] and a transforms as a d
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -122,6 +124,8 @@ def rotation_vector(R: ArrayLike) -> FloatArray:
     array([3.14159265, 0.        , 0.        ])
     """
     M = np.asarray(R, dtype=np.float64)
+    if M.shape == (3, 3):
+        return _rotation_vector_one(M)
     w = 0.5 * np.stack([M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0],
                         M[..., 1, 0] - M[..., 0, 1]], axis=-1)  # sin θ · a
     cos = np.clip(0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
@@ -141,6 +145,29 @@ def rotation_vector(R: ArrayLike) -> FloatArray:
         a = np.where(np.einsum("...k,...k->...", a, w)[..., None] < 0, -a, a)
         v = np.where(wide[..., None], a * theta[..., None], v)
     return v  # type: ignore[no-any-return]
+
+
+def _rotation_vector_one(M: FloatArray) -> FloatArray:
+    """:func:`rotation_vector` of one matrix, the same steps on plain floats (the solver
+    takes one log map per iteration; numpy's per-call cost would dominate)."""
+    (a, b, c), (d, e, f), (g, h, i) = M.tolist()
+    wx, wy, wz = 0.5 * (h - f), 0.5 * (c - g), 0.5 * (d - b)  # sin θ · a
+    cos = min(1.0, max(-1.0, 0.5 * (a + e + i - 1.0)))
+    sin = math.sqrt(wx * wx + wy * wy + wz * wz)
+    theta = math.atan2(sin, cos)
+    if cos >= 0.0:
+        k = theta / sin if sin > 1e-8 else 1.0 + theta * theta / 6
+        return np.array([wx * k, wy * k, wz * k])
+    one = 1.0 - cos  # θ > π/2: a aᵀ = ((R + Rᵀ)/2 − cos θ I) / (1 − cos θ)
+    S = [[(a - cos) / one, 0.5 * (b + d) / one, 0.5 * (c + g) / one],
+         [0.5 * (b + d) / one, (e - cos) / one, 0.5 * (f + h) / one],
+         [0.5 * (c + g) / one, 0.5 * (f + h) / one, (i - cos) / one]]
+    k = max(range(3), key=lambda j: S[j][j])
+    norm = math.sqrt(max(S[k][k], 1e-300))
+    axis = [S[0][k] / norm, S[1][k] / norm, S[2][k] / norm]
+    if axis[0] * wx + axis[1] * wy + axis[2] * wz < 0:
+        axis = [-x for x in axis]
+    return np.array([theta * x for x in axis])
 
 
 def rotation_from_vector(v: ArrayLike) -> FloatArray:

@@ -4,7 +4,8 @@ For a full pose the lecture's e "would contain 6 DOFs: 3 translations and 3 rota
 orientation part of g − e is the rotation vector of R_g R_eᵀ (the log map): the turn that
 takes the end effector's orientation R_e to the goal's R_g. Its rows of J are a'ᵢ for a hinge
 and 0 for a slider. Both parts are measured in the chain's length: the orientation rows are
-scaled by ``weight`` (a length per radian), so neither part dominates and units do not matter.
+scaled by ``weight`` (a length per radian: half the chain's reach, the arc a radian sweeps
+there), so neither part dominates and units do not matter.
 """
 
 from __future__ import annotations
@@ -43,11 +44,12 @@ class Goal:
         if self.rotation is None:
             e, J = chain.fk_and_jacobian(phi)
             return self.position - e, J
-        T, J = chain.frame_and_jacobian(phi)
+        k = chain.kinematics(phi)
+        J = chain.jacobian_at(k, orientation=True)
         n = chain.e_size
-        turn = rotation_vector(self.rotation @ np.swapaxes(T[..., :3, :3], -1, -2))
+        turn = rotation_vector(self.rotation @ np.swapaxes(k.rotation, -1, -2))  # R_g R_eᵀ
         turn = turn[..., 3 - chain.angle_size:]  # a planar arm turns about z only
-        r = np.concatenate([self.position - T[..., :n, 3], self.weight * turn], axis=-1)
+        r = np.concatenate([self.position - k.e[..., :n], self.weight * turn], axis=-1)
         J[..., n:, :] *= self.weight
         return r, J
 

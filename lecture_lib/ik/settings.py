@@ -87,7 +87,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
     joint_scale = None if not np.any(~chain.is_hinge) else np.where(chain.is_hinge, 1.0, scale)
     return Settings(
         method=method, beta=check_beta(beta), tol=check_tol(tol),
-        angle_tol=check_tol(angle_tol, "angle_tol"), weight=scale,
+        angle_tol=check_tol(angle_tol, "angle_tol"), weight=0.5 * scale,
         max_iter=check_count("max_iter", max_iter, minimum=1),
         damping=None if damping is None else as_float("damping", damping, positive=True),
         lam0=1e-3 * scale,

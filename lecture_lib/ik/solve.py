@@ -150,7 +150,8 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     Every default with units comes from the chain's own length L (its reach), so a robot
     given in millimetres behaves as in metres: ``max_step`` = L/4, λ₀ = L/1000, a slider's
     column of J is measured per L of travel, and a full pose's orientation rows are scaled
-    by L (one radian weighs as much as L), so neither part of e dominates.
+    by L/2 (a radian weighs as much as the arc it sweeps at half the reach), so neither
+    part of e dominates.
 
     Examples
     --------
