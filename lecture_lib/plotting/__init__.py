@@ -33,7 +33,16 @@ from .chains import (
     update_shadow,
     update_vectors,
 )
-from .common import Picture, draw_points, new_figure, picture, png_bytes, update_points
+from .common import (
+    Picture,
+    draw_points,
+    live_figure,
+    new_figure,
+    picture,
+    png_bytes,
+    update_points,
+)
+from .frames import FRAME_STYLES, FrameArtists, draw_frame, update_frame
 from .scalar import (
     DescentArtists,
     ErrorStudyArtists,
@@ -68,11 +77,13 @@ from .solvers import (
 
 __all__ = [
     "BASIN_CLASSES",
+    "FRAME_STYLES",
     "METHOD_COLORS",
     "BasinArtists",
     "BasinLegend",
     "DescentArtists",
     "ErrorStudyArtists",
+    "FrameArtists",
     "Picture",
     "VectorArtists",
     "basin_labels",
@@ -83,6 +94,7 @@ __all__ = [
     "draw_convergence",
     "draw_descent_path",
     "draw_error_study",
+    "draw_frame",
     "draw_function",
     "draw_goal",
     "draw_goal_marker",
@@ -98,6 +110,7 @@ __all__ = [
     "draw_vectors",
     "draw_workspace",
     "frame_chain",
+    "live_figure",
     "mark_steps",
     "new_figure",
     "picture",
@@ -105,6 +118,7 @@ __all__ = [
     "update_chain",
     "update_convergence",
     "update_descent_path",
+    "update_frame",
     "update_goal",
     "update_jacobian_columns",
     "update_manipulability",

@@ -14,11 +14,13 @@ Still figures (``new_figure``, ``picture``) live in :mod:`lecture_lib.plotting`.
 - :mod:`~lecture_lib.widgets.scalar`: ``secant_demo``, ``descent_demo``, ``velocity_demo``;
 - :mod:`~lecture_lib.widgets.chains`: ``fk_demo``, ``jacobian_demo``, ``jacobian3d_demo``
   (built by :func:`~lecture_lib.widgets.chains.chain_demo`);
-- :mod:`~lecture_lib.widgets.solvers`: ``ik_demo``, ``ik_methods_demo``, ``follow_demo``.
+- :mod:`~lecture_lib.widgets.solvers`: ``ik_demo``, ``ik_methods_demo``, ``follow_demo``;
+- :mod:`~lecture_lib.widgets.poses`: ``pose_demo`` (position only vs the full pose).
 """
 
 from .base import Demo, View, css_class, int_slider, slider, toggle
 from .chains import fk_demo, jacobian3d_demo, jacobian_demo, joint_sliders
+from .poses import pose_demo
 from .scalar import descent_demo, secant_demo, velocity_demo
 from .solvers import follow_demo, goal_sliders, ik_demo, ik_methods_demo
 
@@ -36,6 +38,7 @@ __all__ = [
     "jacobian3d_demo",
     "jacobian_demo",
     "joint_sliders",
+    "pose_demo",
     "secant_demo",
     "slider",
     "toggle",

@@ -1,0 +1,109 @@
+"""The full pose: a goal frame from sliders, solved for position only and for the pose."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import plotting
+from .._validation import FloatArray
+from ..chain import Chain
+from ..ik import solve_ik
+from ..plotting.frames import draw_frame, update_frame
+from ..robots import ur5
+from ..transforms import goal_frame, rotation_vector
+from .base import Demo, View, check_chain, pose, slider, vector_text
+
+_ANGLES = ("roll", "pitch", "yaw")
+
+
+def pose_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
+              title: str = "position only vs the full pose") -> Demo:
+    """Move a goal frame; see a position-only solve and a full-pose solve side by side.
+
+    Sliders ``goal_x``, ``goal_y``, ``goal_z`` place the goal and ``roll``, ``pitch``,
+    ``yaw`` turn it (R_g = R_z(yaw) R_y(pitch) R_x(roll)). Each change solves twice, each
+    warm-started from its last answer: on the left ``solve_ik(chain, g_position)`` (e has
+    3 DOFs: the hand goes to the point but turns as it likes), on the right
+    ``solve_ik(chain, goal_frame)`` (e has 6 DOFs: the hand's frame, drawn solid, must
+    match the goal's, drawn thin). The readout prints, for both, the status, the position
+    error and the angle still to turn.
+
+    Parameters
+    ----------
+    chain : Chain, optional
+        A spatial chain; default: the UR5 (six hinges).
+    phi : array_like, shape (M,), optional
+        The start pose; its end frame is the first goal.
+    title : str
+
+    Returns
+    -------
+    Demo
+        ``artists``: ``"position"`` and ``"pose"`` (draw_chain dicts), ``"frames"`` (the
+        two hands' frames), ``"goals"`` (the goal frame on each side); ``state``:
+        ``goal`` (4x4), ``position``, ``pose`` (the two IKResults).
+    """
+    arm = check_chain(ur5() if chain is None else chain, 3)
+    start = pose(arm, phi, default=(0.3, -1.2, 1.5, -1.6, -1.5, 0.0))
+    T0 = arm.end_frame(start)
+    fig, axes = plotting.new_figure(1, 2, figsize=(9.0, 4.6),
+                                    subplot_kw={"projection": "3d"},
+                                    gridspec_kw={"left": 0.0, "right": 0.95, "wspace": 0.08})
+    length = 0.25 * arm.reach
+    artists: dict[str, Any] = {"frames": [], "goals": []}
+    for ax, key, heading in zip(axes, ("position", "pose"),
+                                ("position only: e has 3 DOFs", "full pose: e has 6 DOFs"),
+                                strict=True):
+        plotting.frame_chain(ax, arm, margin=-0.45 * arm.reach)
+        ax.view_init(elev=20, azim=-60)
+        ax.set_title(heading, fontsize=10)
+        artists[key] = plotting.draw_chain(ax, arm, start)
+        artists["goals"].append(draw_frame(ax, T0, length=length, label="g", linewidth=1.5,
+                                           color="0.35"))
+        artists["frames"].append(draw_frame(ax, T0, length=length, label="e"))
+    fig.suptitle(title)
+    e0 = T0[:3, 3]
+    base, reach = arm.base, arm.reach
+    controls: dict[str, Any] = {
+        f"goal_{axis}": slider(f"goal_{axis}", round(float(e0[k]), 2),
+                               round(float(base[k] - reach), 2), round(float(base[k] + reach), 2),
+                               description=f"g_{axis}")
+        for k, axis in enumerate("xyz")}
+    rpy0 = _rpy(T0[:3, :3])
+    for name, angle in zip(_ANGLES, rpy0, strict=True):
+        controls[name] = slider(name, round(float(angle), 2), -3.14, 3.14, description=name)
+    memory: dict[str, FloatArray] = {"position": start, "pose": start}
+
+    def update(**values: float) -> View:
+        goal = goal_frame([values["goal_x"], values["goal_y"], values["goal_z"]],
+                          rpy=[values[name] for name in _ANGLES])
+        results = {"position": solve_ik(arm, goal[:3, 3], phi0=memory["position"]),
+                   "pose": solve_ik(arm, goal, phi0=memory["pose"])}
+        lines = []
+        for k, (key, r) in enumerate(results.items()):
+            memory[key] = r.phi
+            plotting.update_chain(artists[key], arm, r.phi)
+            T = arm.end_frame(r.phi)
+            update_frame(artists["frames"][k], T)
+            update_frame(artists["goals"][k], goal)
+            turn = np.linalg.norm(_turn(goal[:3, :3], T[:3, :3]))
+            lines.append(f"<code>{key:>8}: {r.status:<11} |g - e| = {r.error:.1e}, "
+                         f"angle to turn = {turn:.3f} rad, phi = {vector_text(r.phi, 2)}</code>")
+        return "<br>".join(lines), {"goal": goal, **results}
+
+    return Demo(fig, artists, controls, update, title=title)
+
+
+def _turn(R_goal: FloatArray, R_e: FloatArray) -> FloatArray:
+    return rotation_vector(R_goal @ R_e.T)
+
+
+def _rpy(R: FloatArray) -> FloatArray:
+    """Roll, pitch, yaw of R = R_z(yaw) R_y(pitch) R_x(roll) (pitch in [-π/2, π/2])."""
+    pitch = float(np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)))
+    roll = float(np.arctan2(R[2, 1], R[2, 2]))
+    yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+    return np.array([roll, pitch, yaw])
