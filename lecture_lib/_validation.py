@@ -74,6 +74,18 @@ def as_array(name: str, value: object, shape: Sequence[int | None]) -> FloatArra
     return arr
 
 
+def as_stack(name: str, value: object, tail: Sequence[int]) -> FloatArray:
+    """A finite float array of shape ``(..., *tail)``: one item, or a batch of them."""
+    arr = _float_array(name, value, "an array")
+    if arr.ndim < len(tail) or arr.shape[arr.ndim - len(tail):] != tuple(tail):
+        dims = ", ".join(str(s) for s in tail)
+        raise ValueError(f"{name} must have shape ({dims}) or (..., {dims}), "
+                         f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN or inf)")
+    return arr
+
+
 def check_beta(beta: object) -> float:
     """The lecture's step scale: 0 < beta <= 1."""
     b = as_float("beta", beta)

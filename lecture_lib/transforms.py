@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import FloatArray, as_array, as_float, as_vector, unit_vector
+from ._validation import FloatArray, as_array, as_float, as_stack, as_vector, unit_vector
 
 
 def skew(a: ArrayLike) -> FloatArray:
@@ -109,12 +109,19 @@ def as_rotation(name: str, R: ArrayLike, atol: float = 1e-6) -> FloatArray:
     return U @ Vt  # type: ignore[no-any-return]
 
 
+#: A rotation's entries lie in [-1, 1]; beyond this (round-off aside) R is no rotation, and
+#: the log map's squares could overflow.
+_ENTRY_BOUND = 1.0 + 1e-6
+
+
 def rotation_vector(R: ArrayLike) -> FloatArray:
     """The log map: the rotation vector θ·a (unit axis a, angle θ in [0, π]) of R.
 
-    For one R (3, 3) or a batch (..., 3, 3). It inverts Rodrigues' formula: the skew part of
-    R gives sin θ · a, the trace gives cos θ; near θ = π, where sin θ vanishes, the axis
-    comes from the symmetric part (R + Rᵀ)/2 = cos θ I + (1 − cos θ) a aᵀ instead.
+    For one R (3, 3) or a batch (..., 3, 3); a non-finite R, or one with an entry outside
+    [-1, 1] (so no rotation), is a ValueError naming ``R``. It inverts Rodrigues' formula:
+    the skew part of R gives sin θ · a, the trace gives cos θ; near θ = π, where sin θ
+    vanishes, the axis comes from the symmetric part (R + Rᵀ)/2 = cos θ I + (1 − cos θ) a aᵀ
+    instead.
 
     Examples
     --------
@@ -123,9 +130,14 @@ def rotation_vector(R: ArrayLike) -> FloatArray:
     >>> np.round(rotation_vector(rotation((1, 0, 0), np.pi)[:3, :3]), 12) + 0.0
     array([3.14159265, 0.        , 0.        ])
     """
-    M = np.asarray(R, dtype=np.float64)
+    if type(R) is np.ndarray and R.dtype == np.float64 and R.shape == (3, 3):
+        return _rotation_vector_one(R)  # the solver's own products: checked there, cheaply
+    M = as_stack("R", R, (3, 3))
     if M.shape == (3, 3):
         return _rotation_vector_one(M)
+    if M.size and not float(np.max(np.abs(M))) <= _ENTRY_BOUND:
+        raise ValueError(f"R must hold rotation matrices (every entry in [-1, 1]), got an "
+                         f"entry {float(np.max(np.abs(M))):.6g}")
     w = 0.5 * np.stack([M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0],
                         M[..., 1, 0] - M[..., 0, 1]], axis=-1)  # sin θ · a
     cos = np.clip(0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
@@ -150,7 +162,10 @@ def rotation_vector(R: ArrayLike) -> FloatArray:
 def _rotation_vector_one(M: FloatArray) -> FloatArray:
     """:func:`rotation_vector` of one matrix, the same steps on plain floats (the solver
     takes one log map per iteration; numpy's per-call cost would dominate)."""
-    (a, b, c), (d, e, f), (g, h, i) = M.tolist()
+    (a, b, c), (d, e, f), (g, h, i) = entries = M.tolist()
+    if not all(-_ENTRY_BOUND <= x <= _ENTRY_BOUND for row in entries for x in row):
+        raise ValueError(f"R must be a finite rotation matrix (every entry in [-1, 1]), got "
+                         f"{entries}")
     wx, wy, wz = 0.5 * (h - f), 0.5 * (c - g), 0.5 * (d - b)  # sin θ · a
     cos = min(1.0, max(-1.0, 0.5 * (a + e + i - 1.0)))
     sin = math.sqrt(wx * wx + wy * wy + wz * wz)
