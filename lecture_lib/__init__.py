@@ -34,6 +34,7 @@ from .transforms import (
     transform_point,
     translation,
 )
+from .tree import Tree
 
 __version__ = "0.1.0"
 
@@ -47,6 +48,7 @@ __all__ = [
     "Kinematics",
     "PlanarArm",
     "Slider",
+    "Tree",
     "default_step",
     "derivative",
     "finite_difference_error",

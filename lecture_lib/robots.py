@@ -6,6 +6,7 @@ import numpy as np
 
 from ._validation import FloatArray, check_count
 from .chain import Chain, Hinge
+from .tree import Tree
 
 _DEG = np.pi / 180
 _INCH = 0.0254
@@ -159,13 +160,64 @@ def iiwa14() -> Chain:
     return Chain(joints, tip=(0, 0, 0.126))
 
 
+def y_tree(limits: bool = True) -> Tree:
+    """Buss's Y-shaped test tree: a trunk that forks into two arms, one end effector each.
+
+    From Buss's IK demo (``BuildTreeYShape`` in Buss & Kim's selectively damped least
+    squares code, used in Buss 2004 and Buss & Kim 2005): seven hinges, given there by their
+    world positions and axes at rest, here as offsets rᵢ from the parent's pivot:
+
+    ====  ======  ====================  ================  ===========
+    i     parent  rest pivot            axis              branch
+    ====  ======  ====================  ================  ===========
+    0     base    (0, −0.5, 0)          z                 trunk
+    1     0       (0, 0.4, 0)           z                 right
+    2     0       (0, 0.4, 0)           z                 left
+    3     1       (0.5, 1.0, 0)         x                 right
+    4     2       (−0.5, 1.0, 0)        x                 left
+    5     3       (0.7, 1.3, 0)         (√14, 1, 7)/8     right
+    6     4       (−0.8, 1.5, 0)        (√14, 1, 7)/8     left
+    ====  ======  ====================  ================  ===========
+
+    End effector 0 is at (0.7, 2.0, 0) on joint 5, end effector 1 at (−0.8, 1.9, 0) on
+    joint 6. Joints 1 and 2 share a pivot and an axis: one hinge per arm.
+
+    Parameters
+    ----------
+    limits : bool
+        Give every hinge Buss's limits, ±180°.
+
+    Examples
+    --------
+    >>> tree = y_tree()
+    >>> tree.dof, tree.tip_count, tree.parents
+    (7, 2, (-1, 0, 0, 1, 2, 3, 4))
+    >>> np.round(tree.end_effectors(np.zeros(7)), 12) + 0.0
+    array([[ 0.7,  2. ,  0. ],
+           [-0.8,  1.9,  0. ]])
+    """
+    unit1 = (np.sqrt(14.0) / 8.0, 1.0 / 8.0, 7.0 / 8.0)
+    spec = [(-1, (0.0, -0.5, 0.0), (0, 0, 1)), (0, (0.0, 0.4, 0.0), (0, 0, 1)),
+            (0, (0.0, 0.4, 0.0), (0, 0, 1)), (1, (0.5, 1.0, 0.0), (1, 0, 0)),
+            (2, (-0.5, 1.0, 0.0), (1, 0, 0)), (3, (0.7, 1.3, 0.0), unit1),
+            (4, (-0.8, 1.5, 0.0), unit1)]
+    rest = np.array([p for _, p, _ in spec])
+    joints = [Hinge(offset=tuple(rest[i] - (rest[parent] if parent >= 0 else 0.0)), axis=a,
+                    limits=(-np.pi, np.pi) if limits else None)
+              for i, (parent, _, a) in enumerate(spec)]
+    tips = [(5, tuple(np.array([0.7, 2.0, 0.0]) - rest[5])),
+            (6, tuple(np.array([-0.8, 1.9, 0.0]) - rest[6]))]
+    return Tree(joints, [parent for parent, _, _ in spec], tips)
+
+
 #: Every reference robot by name, each with its published limits.
 ROBOTS = {"panda": panda, "puma560": puma560, "ur5": ur5, "stanford": stanford,
           "cobra600": cobra600, "iiwa14": iiwa14}
 
-def reachable_goals(chain: Chain, n: int, seed: int) -> FloatArray:
+def reachable_goals(chain: Chain | Tree, n: int, seed: int) -> FloatArray:
     """n goals the chain can reach: goal = FK(Φ*) for seeded random poses Φ* within the
-    limits (see :meth:`Chain.sample_phi`), shape (n, N).
+    limits (see :meth:`Chain.sample_phi`), shape (n, N); for a :class:`~lecture_lib.tree.Tree`
+    the K end effectors of each pose, shape (n, K, 3).
 
     Examples
     --------
@@ -174,7 +226,10 @@ def reachable_goals(chain: Chain, n: int, seed: int) -> FloatArray:
     >>> goals.shape, bool(np.all(np.linalg.norm(goals - arm.base, axis=1) <= arm.reach))
     ((3, 3), True)
     """
-    if not isinstance(chain, Chain):
-        raise TypeError(f"chain must be a lecture_lib Chain, got {chain!r}")
+    if not isinstance(chain, (Chain, Tree)):
+        raise TypeError(f"chain must be a lecture_lib Chain or Tree, got {chain!r}")
     rng = np.random.default_rng(check_count("seed", seed, minimum=0))
-    return chain.end_effector(chain.sample_phi(rng, check_count("n", n, minimum=1)))
+    phis = chain.sample_phi(rng, check_count("n", n, minimum=1))
+    if isinstance(chain, Tree):
+        return chain.end_effectors(phis)
+    return chain.end_effector(phis)

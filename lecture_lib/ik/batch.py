@@ -12,14 +12,19 @@ from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
 from ..chain import Chain
+from ..tree import Tree
+from .fabrik import fabrik_pass
 from .goals import Goal, as_goal
+from .nullspace import Gradient
 from .results import Attempt, IKBatchResult
 from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
+from .skeleton import Skeleton
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
 
 
-def descend_batch(chain: Chain, goal: Goal, phi0s: FloatArray, s: Settings) -> IKBatchResult:
+def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
+                  s: Settings) -> IKBatchResult:
     """One descent per goal, B goals from phi0s (B, M)."""
     B, M = phi0s.shape
     status = np.full(B, MAX_ITER)
@@ -47,11 +52,13 @@ def descend_batch(chain: Chain, goal: Goal, phi0s: FloatArray, s: Settings) -> I
             if rows.size == 0:
                 break
         if s.method == "ccd":
-            phi = ccd_sweep(chain, phi, g.position, s.beta)
+            phi = ccd_sweep(chain, phi, g.position, s.beta, g.weights)
+        elif s.method == "fabrik":
+            phi = fabrik_pass(chain, phi, g.position, s.beta)
         else:
             de = clamp_step(s.beta * r, s.max_step)
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
-                                      s.joint_scale)
+                                      s.joint_scale, s.null_motion(phi))
             phi = np.clip(phi + dphi, chain.lower, chain.upper)
         r, J = g.residual(chain, phi)
         error, angle = g.errors(r)
@@ -80,7 +87,7 @@ def descend_batch(chain: Chain, goal: Goal, phi0s: FloatArray, s: Settings) -> I
                         iterations.copy()))
 
 
-def with_restarts_batch(chain: Chain, goal: Goal, phi0s: FloatArray,
+def with_restarts_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
                         s: Settings) -> IKBatchResult:
     """:func:`descend_batch`, then again from random poses for the goals that stalled or
     ran out of iterations; goal b gets the restarts it would get alone."""
@@ -95,12 +102,13 @@ def with_restarts_batch(chain: Chain, goal: Goal, phi0s: FloatArray,
     return result
 
 
-def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None,
+def solve_ik_batch(chain: Skeleton, goals: ArrayLike, phi0: ArrayLike | None = None,
                    method: str = "dls", beta: float = 1.0, tol: float = 1e-6,
                    max_iter: int = 200, *, angle_tol: float = 1e-6,
                    damping: float | None = None,
                    max_step: float | None = None, patience: int = 10, restarts: int = RESTARTS,
-                   seed: int = 0) -> IKBatchResult:
+                   seed: int = 0, secondary: str | Gradient | None = None, gain: float = 1.0,
+                   weights: ArrayLike | None = None) -> IKBatchResult:
     """:func:`~lecture_lib.ik.solve_ik` for many goals at once, vectorized over the goals.
 
     Every goal runs the same loop as :func:`~lecture_lib.ik.solve_ik` would run for it
@@ -109,8 +117,8 @@ def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None
 
     Parameters
     ----------
-    goals : array_like, shape (B, N) or (B, 4, 4)
-        B positions, or B goal frames for full-pose IK.
+    goals : array_like, shape (B, N) or (B, 4, 4); for a tree (B, K, 3)
+        B positions, or B goal frames for full-pose IK; for a tree, B sets of K positions.
     phi0 : array_like, shape (M,) or (B, M), optional
         One start for all goals, or one per goal.
 
@@ -131,12 +139,12 @@ def solve_ik_batch(chain: Chain, goals: ArrayLike, phi0: ArrayLike | None = None
     >>> rs[0].status
     'converged'
     """
-    pose = np.ndim(goals) == 3
+    pose = np.ndim(goals) == 3 and not isinstance(chain, Tree)
     s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
-                 angle_tol, pose)
-    if not isinstance(chain, Chain):  # for the type checker; settings() has raised already
-        raise TypeError("chain must be a Chain")
-    g = as_goal(chain, goals, s.weight, batch=True)
+                 angle_tol, pose, secondary, gain)
+    if not isinstance(chain, (Chain, Tree)):  # for the type checker; settings() has raised
+        raise TypeError("chain must be a Chain or a Tree")
+    g = as_goal(chain, goals, s.weight, batch=True, weights=weights)
     B = g.position.shape[0]
     if B == 0:
         raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size}) "

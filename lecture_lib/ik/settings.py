@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -15,10 +16,22 @@ from .._validation import (
     check_count,
     check_tol,
 )
-from ..chain import Chain
+from ..chain import Chain, PlanarArm
+from ..tree import Tree
+from .nullspace import Secondary, check_secondary
+from .sdls import step_sdls
+from .skeleton import Skeleton
 from .steps import STEPS, StepRule, adaptive_damping
 
+#: The lecture's methods (part 1): the Jacobian's inverse and its stand-ins, and CCD.
 METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
+
+#: Beyond the lecture: selectively damped least squares (Buss & Kim 2005) and FABRIK
+#: (Aristidou & Lasenby 2011, planar arms).
+MORE_METHODS = ("sdls", "fabrik")
+
+#: Every method :func:`~lecture_lib.ik.solve_ik` accepts.
+ALL_METHODS = METHODS + MORE_METHODS
 
 #: Random restarts by default: with 20, "dls" from the default start reaches >= 99.5 % of
 #: reachable goals on every reference robot; restarts=0 is the lecture's plain loop.
@@ -42,19 +55,27 @@ class Settings:
     restarts: int
     seed: int
     joint_scale: FloatArray | None = None
-
+    blocks: tuple[int, ...] = (3,)
+    secondary: Secondary | None = None
 
     @property
     def step(self) -> StepRule:
-        """The method's step rule (not for "ccd", which sweeps the joints instead)."""
+        """The method's step rule (not for "ccd" or "fabrik", which move the joints another
+        way); SDLS is told how many rows of J belong to each end effector (``blocks``)."""
+        if self.method == "sdls":
+            return partial(step_sdls, blocks=self.blocks)
         return STEPS[self.method]
+
+    def null_motion(self, phi: FloatArray) -> FloatArray | None:
+        """z = −k ∇H(Φ), the secondary task's joint motion, or None without one."""
+        return None if self.secondary is None else self.secondary.z(phi)
 
     def damping_for(self, de: FloatArray) -> FloatArray | float:
         """λ: fixed when ``damping`` was given, else adaptive (see :func:`adaptive_damping`)."""
         return self.damping if self.damping is not None else adaptive_damping(de, self.lam0)
 
 
-def length_scale(chain: Chain) -> float:
+def length_scale(chain: Skeleton) -> float:
     """The chain's own length, for every default that has units: its reach, or the sum of
     its segments when a free slider makes the reach unbounded (1 if that is 0 too)."""
     if np.isfinite(chain.reach) and chain.reach > 0:
@@ -65,24 +86,35 @@ def length_scale(chain: Chain) -> float:
 
 def settings(chain: object, method: object, beta: object, tol: object, max_iter: object,
              damping: object, max_step: object, patience: object, restarts: object,
-             seed: object, angle_tol: object = 1e-6, pose: bool = False) -> Settings:
+             seed: object, angle_tol: object = 1e-6, pose: bool = False,
+             secondary: object = None, gain: object = 1.0) -> Settings:
     """Check every option, naming the one that is wrong; fill in the chain's defaults.
 
     ``pose``: the goal is a full pose (position and orientation), not a position.
     """
-    if not isinstance(chain, Chain):
-        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm), got {chain!r}")
-    method = check_choice("method", method, METHODS)
-    N = chain.e_size + (chain.angle_size if pose else 0)
+    if not isinstance(chain, (Chain, Tree)):
+        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm) or Tree, "
+                        f"got {chain!r}")
+    method = check_choice("method", method, ALL_METHODS)
+    if isinstance(chain, Tree):
+        blocks = (chain.e_size,) * chain.tip_count
+    else:
+        blocks = (chain.e_size,) + ((chain.angle_size,) if pose else ())
+    N = sum(blocks)
     if method == "inverse" and N != chain.dof:
         raise ValueError(
             f"method='inverse' needs a square Jacobian, but this chain's J is "
             f"{N}x{chain.dof} (N = {N} end-effector DOFs, M = {chain.dof} joints): "
             f"use method='pinv' or method='dls'"
         )
-    if method == "ccd" and pose:
-        raise ValueError("method='ccd' reaches positions only; for a full-pose goal (a 4x4 "
-                         "frame) use method='dls', 'pinv', 'transpose' or 'inverse'")
+    if method in ("ccd", "fabrik") and pose:
+        raise ValueError(f"method={method!r} reaches positions only; for a full-pose goal "
+                         f"(a 4x4 frame) use method='dls', 'sdls', 'pinv', 'transpose' or "
+                         f"'inverse'")
+    if method == "fabrik" and not isinstance(chain, PlanarArm):
+        raise ValueError("method='fabrik' moves planar arms (ll.planar_arm) only: its passes "
+                         "place joint positions in the plane; for this chain use "
+                         "method='ccd', 'dls' or 'sdls'")
     scale = length_scale(chain)
     joint_scale = None if not np.any(~chain.is_hinge) else np.where(chain.is_hinge, 1.0, scale)
     return Settings(
@@ -97,10 +129,12 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         restarts=check_count("restarts", restarts, minimum=0),
         seed=check_count("seed", seed, minimum=0),
         joint_scale=joint_scale,
+        blocks=blocks,
+        secondary=check_secondary(chain, secondary, gain, method),
     )
 
 
-def default_phi0(chain: Chain) -> FloatArray:
+def default_phi0(chain: Skeleton) -> FloatArray:
     """The start pose when none is given: zeros, except where 0 is outside a joint's limits,
     which then starts in the middle of its range (or at its one finite limit)."""
     lo, hi = chain.lower, chain.upper
@@ -110,7 +144,7 @@ def default_phi0(chain: Chain) -> FloatArray:
     return np.where((lo <= 0.0) & (hi >= 0.0), 0.0, mid)
 
 
-def start_poses(chain: Chain, phi0: object, B: int | None) -> FloatArray:
+def start_poses(chain: Skeleton, phi0: object, B: int | None) -> FloatArray:
     """phi0 checked against the limits: (M,) for one goal (``B`` None), else (B, M)."""
     if phi0 is None:
         phi = default_phi0(chain)
@@ -131,7 +165,7 @@ def start_poses(chain: Chain, phi0: object, B: int | None) -> FloatArray:
     return np.tile(phi, (B, 1))
 
 
-def restart_pose(chain: Chain, seed: int, k: int, goal: FloatArray,
+def restart_pose(chain: Skeleton, seed: int, k: int, goal: FloatArray,
                  phi0: FloatArray) -> FloatArray:
     """The k-th random restart for one goal: seeded by (seed, k, goal, phi0) alone, so a goal
     gets the same restarts whether it is solved alone or in a batch."""

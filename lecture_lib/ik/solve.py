@@ -16,10 +16,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
-from ..chain import Chain
+from ..tree import Tree
+from .fabrik import fabrik_pass
 from .goals import Goal, as_goal
+from .nullspace import Gradient
 from .results import IKResult
 from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
+from .skeleton import Skeleton
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import (
     CONVERGED,
@@ -32,7 +35,7 @@ from .stopping import (
 )
 
 
-def descend(chain: Chain, goal: Goal, phi: FloatArray, s: Settings) -> IKResult:
+def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResult:
     """One descent from ``phi`` toward ``goal``: the lecture's loop, line by line."""
     beyond, floor = goal.beyond_reach(chain, s.tol)       # is g outside what e can reach?
     r, J = goal.residual(chain, phi)                      # g − e and J(e, Φ) at the start
@@ -47,11 +50,14 @@ def descend(chain: Chain, goal: Goal, phi: FloatArray, s: Settings) -> IKResult:
         if status != GO_ON:
             break
         if s.method == "ccd":                             # no J: turn one joint at a time
-            phi = ccd_sweep(chain, phi, goal.position, s.beta)
+            phi = ccd_sweep(chain, phi, goal.position, s.beta, goal.weights)
+        elif s.method == "fabrik":                        # no J: move the joint positions
+            phi = fabrik_pass(chain, phi, goal.position, s.beta)
         else:
             de = clamp_step(s.beta * r, s.max_step)      # Δe = β (g − e), clamped
+            z = s.null_motion(phi)                        # a second task's z = −k ∇H, or None
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
-                                      s.joint_scale)     # ΔΦ = J⁻¹ Δe, or its stand-in
+                                      s.joint_scale, z)  # ΔΦ = J⁻¹ Δe (+ (I − J⁺J) z)
             phi = np.clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits
         r, J = goal.residual(chain, phi)                  # compute the new e vector (and J)
         error, angle = goal.errors(r)
@@ -70,7 +76,7 @@ def descend(chain: Chain, goal: Goal, phi: FloatArray, s: Settings) -> IKResult:
                     angle_errors=np.array(angles) if goal.is_pose else None)
 
 
-def with_restarts(chain: Chain, goal: Goal, phi0: FloatArray, s: Settings) -> IKResult:
+def with_restarts(chain: Skeleton, goal: Goal, phi0: FloatArray, s: Settings) -> IKResult:
     """:func:`descend`, then again from random poses while it ends stalled or at max_iter."""
     result = descend(chain, goal, phi0, s)
     for k in range(1, s.restarts + 1):
@@ -81,31 +87,40 @@ def with_restarts(chain: Chain, goal: Goal, phi0: FloatArray, s: Settings) -> IK
     return result
 
 
-def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, method: str = "dls",
-             beta: float = 1.0, tol: float = 1e-6, max_iter: int = 200, *,
+def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
+             method: str = "dls", beta: float = 1.0, tol: float = 1e-6, max_iter: int = 200, *,
              angle_tol: float = 1e-6, damping: float | None = None,
              max_step: float | None = None, patience: int = 10, restarts: int = RESTARTS,
-             seed: int = 0) -> IKResult:
+             seed: int = 0, secondary: str | Gradient | None = None, gain: float = 1.0,
+             weights: ArrayLike | None = None) -> IKResult:
     """Move the end effector to ``goal``: the lecture's basic Jacobian IK loop.
 
     Parameters
     ----------
-    chain : Chain
-        What to move (a :class:`~lecture_lib.chain.Chain` or a ``planar_arm``).
-    goal : array_like, shape (N,) or (4, 4)
+    chain : Chain or Tree
+        What to move (a :class:`~lecture_lib.chain.Chain`, a ``planar_arm``, or a
+        :class:`~lecture_lib.tree.Tree` with several end effectors).
+    goal : array_like, shape (N,) or (4, 4); for a tree (K, 3)
         g, where the end effector should go (N = 3, or 2 for a planar arm); or a 4x4 goal
         frame (see :func:`~lecture_lib.transforms.goal_frame`) for the full pose, the
-        lecture's 6-DOF e (for a planar arm, x, y and the angle about z).
+        lecture's 6-DOF e (for a planar arm, x, y and the angle about z). For a tree, one
+        position per end effector: e and g are the K of them stacked, J is (3K, M).
     phi0 : array_like, shape (M,), optional
         The start pose, within the joint limits. Default: zeros (or the limits' middle).
-    method : {"dls", "pinv", "transpose", "inverse", "ccd"}
+    method : {"dls", "pinv", "transpose", "inverse", "ccd", "sdls", "fabrik"}
         How ΔΦ is found from J and Δe:
 
         - ``inverse``: ΔΦ = J⁻¹ Δe, the lecture's step (Newton's method); square J only;
         - ``transpose``: ΔΦ = α Jᵀ Δe, gradient descent on ½‖g − e‖², with the best α;
         - ``pinv``: ΔΦ = J⁺ Δe, the pseudo-inverse (Gauss-Newton);
         - ``dls``: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe, damped least squares (Levenberg-Marquardt);
-        - ``ccd``: no Jacobian; one cyclic-coordinate-descent sweep per iteration.
+        - ``ccd``: no Jacobian; one cyclic-coordinate-descent sweep per iteration;
+        - ``sdls``: selectively damped least squares (Buss & Kim 2005), the pseudo-inverse
+          step clamped per singular direction, no λ to tune
+          (:func:`~lecture_lib.ik.sdls.step_sdls`);
+        - ``fabrik``: no Jacobian; one forward-and-backward reaching pass over the joint
+          positions per iteration (Aristidou & Lasenby 2011), planar arms only
+          (:func:`~lecture_lib.ik.fabrik.fabrik_pass`).
     beta : float
         β, the step scale, 0 < β <= 1: Δe = β (g − e).
     tol : float
@@ -133,6 +148,18 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
         loop, one descent from ``phi0``: use it to watch the method itself.
     seed : int
         Seeds the restart poses, together with the goal and ``phi0``.
+    secondary : {None, "center"} or callable, optional
+        A second task for the joints the goal leaves free ("pinv" and "dls" only):
+        ΔΦ = J⁺Δe + (I − J⁺J) z with z = −``gain`` ∇H(Φ) (for "dls", J_λ⁺ in both
+        places; see :mod:`lecture_lib.ik.nullspace`). ``"center"``: H = Σᵢ ((φᵢ − midᵢ) /
+        rangeᵢ)² keeps the joints near the middle of their limits; a callable takes Φ (M,)
+        and returns ∇H(Φ) (M,). It acts while the loop runs: it stops, as always, once
+        ``error <= tol``.
+    gain : float
+        k > 0, the secondary task's gain.
+    weights : array_like, shape (K,), optional
+        For a tree, wₖ > 0 per end effector: each step minimizes Σₖ wₖ ‖gₖ − eₖ‖² (which
+        matters when not all goals can be reached at once). Default: all 1.
 
     Returns
     -------
@@ -171,8 +198,8 @@ def solve_ik(chain: Chain, goal: ArrayLike, phi0: ArrayLike | None = None, metho
     >>> r.status, r.error < 1e-6, r.angle_error < 1e-6
     ('converged', True, True)
     """
-    pose = np.ndim(goal) == 2
+    pose = np.ndim(goal) == 2 and not isinstance(chain, Tree)
     s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
-                 angle_tol, pose)
-    return with_restarts(chain, as_goal(chain, goal, s.weight, batch=False),
+                 angle_tol, pose, secondary, gain)
+    return with_restarts(chain, as_goal(chain, goal, s.weight, batch=False, weights=weights),
                          start_poses(chain, phi0, None), s)

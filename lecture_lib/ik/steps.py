@@ -14,7 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._validation import FloatArray
-from ..chain import Chain
+from ..tree import Tree
+from .skeleton import Skeleton
 
 #: A square J whose condition number exceeds this is treated as singular by "inverse".
 SINGULAR_COND = 1e10
@@ -133,33 +134,57 @@ def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
     return ((phi <= lower) & (dphi < 0)) | ((phi >= upper) & (dphi > 0))
 
 
+def null_step(step: StepRule, J: FloatArray, z: FloatArray,
+              damping: FloatArray | float) -> FloatArray:
+    """(I − S J) z for a linear step rule ΔΦ = S Δe (pinv: S = J⁺; dls: S = J_λ⁺), computed
+    as z − S (J z): the part of the joint motion z that does not move e (to first order).
+
+    For one J (N, M) with z (M,), or a batch (B, N, M) with (B, M).
+    """
+    return z - step(J, matvec(J, z), damping)
+
+
 def step_within_limits(step: StepRule, J: FloatArray, de: FloatArray,
-                       damping: FloatArray | float, phi: FloatArray, chain: Chain,
-                       scale: FloatArray | None = None) -> FloatArray:
+                       damping: FloatArray | float, phi: FloatArray, chain: Skeleton,
+                       scale: FloatArray | None = None,
+                       z: FloatArray | None = None) -> FloatArray:
     """ΔΦ from ``step``; a joint pinned at its limit leaves J (its column is zeroed) and the
     step is taken again, so the other joints do its share of Δe.
 
     ``scale`` (M,), if given, measures each joint in its own unit first: the step is taken
     for J·diag(scale) and ΔΦ = diag(scale)·ΔΨ. With a slider's unit the chain's length,
     a slider's travel and a hinge's angle move the tip alike, whatever the length units.
+
+    ``z`` (M,) or (B, M), if given, is a secondary joint motion: its null-space part
+    (I − S J) z is added (see :func:`null_step`); a pinned joint's share of z is dropped.
     """
     Js = J if scale is None else J * scale
+    zs = None if z is None else (z if scale is None else z / scale)
     dphi = step(Js, de, damping)
+    if zs is not None:
+        dphi = dphi + null_step(step, Js, zs, damping)
     if chain.has_limits:
         pinned = pinned_joints(phi, dphi, chain.lower, chain.upper)
         if J.ndim == 2:
             if pinned.any():
-                dphi = step(np.where(pinned, 0.0, Js), de, damping)
+                Jm = np.where(pinned, 0.0, Js)
+                dphi = step(Jm, de, damping)
+                if zs is not None:
+                    dphi = dphi + null_step(step, Jm, np.where(pinned, 0.0, zs), damping)
         else:
             rows = np.flatnonzero(pinned.any(axis=1))
             if rows.size:
                 lam = np.asarray(damping)[rows] if np.ndim(damping) else damping
                 Jm = np.where(pinned[rows][:, None, :], 0.0, Js[rows])
                 dphi[rows] = step(Jm, de[rows], lam)
+                if zs is not None:
+                    dphi[rows] += null_step(step, Jm, np.where(pinned[rows], 0.0, zs[rows]),
+                                            lam)
     return dphi if scale is None else dphi * scale
 
 
-def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> FloatArray:
+def ccd_sweep(chain: Skeleton, phi: FloatArray, goal: FloatArray, beta: float,
+              weights: FloatArray | None = None) -> FloatArray:
     """One sweep of cyclic coordinate descent (Welman 1993), from the last joint to the base.
 
     Each hinge turns about its world axis a'ᵢ by the angle that swings (e − r'ᵢ) onto
@@ -167,7 +192,12 @@ def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> F
     scaled by β and clamped to the joint's limits before the next joint looks. A hinge whose
     axis line passes through e (or g) has no angle to turn by, and stays. ``phi`` is one
     pose (M,) with ``goal`` (N,), or a batch (B, M) with goals (B, N).
+
+    For a :class:`~lecture_lib.tree.Tree` (goals (K, 3) or (B, K, 3)) see
+    :func:`ccd_sweep_tree`; ``weights`` (K,) weigh its end effectors.
     """
+    if isinstance(chain, Tree):
+        return ccd_sweep_tree(chain, phi, goal, beta, weights)
     tiny = (1e-9 * max(float(chain.segments.sum()), 1e-300)) ** 2
     phi = phi.copy()
     g = np.zeros((*goal.shape[:-1], 3))
@@ -184,4 +214,44 @@ def ccd_sweep(chain: Chain, phi: FloatArray, goal: FloatArray, beta: float) -> F
         else:
             dphi = dot(a, g - e)
         phi[..., i] = np.clip(phi[..., i] + beta * dphi, chain.lower[i], chain.upper[i])
+    return phi
+
+
+def ccd_sweep_tree(tree: Tree, phi: FloatArray, goal: FloatArray, beta: float,
+                   weights: FloatArray | None = None) -> FloatArray:
+    """One CCD sweep for a tree: each joint, leaves first, makes the move that best serves
+    every end effector it moves.
+
+    A hinge turns by the angle that minimizes Σ_k w_k |g_k − e_k|² over the end effectors k
+    it moves (Welman's angle for one end effector):
+
+    .. math:: \\Delta\\phi_i = \\operatorname{atan2}\\Big(\\sum_k w_k\\,
+              \\mathbf{a}'_i \\cdot (\\mathbf{u}_k \\times \\mathbf{v}_k),\\
+              \\sum_k w_k\\, \\mathbf{u}_k \\cdot \\mathbf{v}_k\\Big)
+
+    with u_k, v_k the parts of (e_k − r'ᵢ) and (g_k − r'ᵢ) normal to a'ᵢ; a slider moves by
+    the weighted mean of a'ᵢ · (g_k − e_k). ``phi`` (M,) with ``goal`` (K, 3), or (B, M) with
+    (B, K, 3); ``weights`` (K,), default all 1.
+    """
+    w = np.ones(tree.tip_count) if weights is None else weights
+    tiny = (1e-9 * max(float(tree.segments.sum()), 1e-300)) ** 2
+    phi = phi.copy()
+    for i in reversed(range(tree.dof)):
+        pivots, axes, e, _ = tree.kinematics(phi)
+        a = axes[..., i, None, :]  # (..., 1, 3)
+        wk = w * tree.moves[i]  # (K,)
+        if tree.is_hinge[i]:
+            pivot = pivots[..., i, None, :]
+            u, v = e - pivot, goal - pivot
+            u = u - dot(u, a)[..., None] * a
+            v = v - dot(v, a)[..., None] * a
+            wt = np.where((dot(u, u) > tiny) & (dot(v, v) > tiny), wk, 0.0)
+            num = np.sum(wt * dot(np.broadcast_to(a, u.shape), np.cross(u, v)), axis=-1)
+            den = np.sum(wt * dot(u, v), axis=-1)
+            dphi = np.where(np.any(wt > 0, axis=-1), np.arctan2(num, den), 0.0)
+        else:
+            total = float(wk.sum())
+            dphi = np.sum(wk * dot(np.broadcast_to(a, e.shape), goal - e), axis=-1) / max(
+                total, TINY)
+        phi[..., i] = np.clip(phi[..., i] + beta * dphi, tree.lower[i], tree.upper[i])
     return phi

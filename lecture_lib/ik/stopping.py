@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from .._validation import FloatArray
 from ..chain import Chain
+from .skeleton import Skeleton
 from .steps import (
     SINGULAR_COND,
     dot,
@@ -45,7 +46,7 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
     return np.asarray(error < best * (1.0 - IMPROVEMENT))
 
 
-def stop_code(chain: Chain, method: str, r: FloatArray, J: FloatArray, phi: FloatArray,
+def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: FloatArray,
               error: FloatArray, angle: FloatArray, since: NDArray[np.int_] | int,
               beyond: NDArray[np.bool_], floor: FloatArray, *, tol: float, angle_tol: float,
               patience: int, last: bool, scale: FloatArray | None = None) -> NDArray[np.int_]:
