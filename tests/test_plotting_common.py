@@ -2,6 +2,7 @@
 
 import base64
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -22,7 +23,18 @@ def test_picture_is_a_png_with_a_fixed_text():
     bundle = plotting.picture(fig)._repr_mimebundle_()
     assert bundle["text/plain"] == "<Figure size 300x200 with 1 Axes>"
     assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
-    assert not plt.fignum_exists(fig.number)  # closed
+    # a still is never pyplot's (no ipympl widget to close: no "No such comm" in the kernel)
+    assert all(plt.figure(n) is not fig for n in plt.get_fignums())
+
+
+def test_still_figures_have_an_agg_canvas_and_live_ones_the_backends(monkeypatch):
+    monkeypatch.setattr(matplotlib, "get_backend", lambda: "agg")
+    fig, axes = plotting.new_figure(1, 2, figsize=(4, 2), width_ratios=(2, 1))
+    assert type(fig.canvas).__name__ == "FigureCanvasAgg" and len(axes) == 2
+    widths = [ax.get_position().width for ax in axes]
+    assert widths[0] > 1.5 * widths[1]  # width_ratios reached the grid, not the Figure
+    live, _ = plotting.new_figure(live=True)  # the tests' backend is Agg: stays a still
+    assert plotting.live_figure(live) is live and type(live.canvas).__name__ == "FigureCanvasAgg"
 
 
 def test_points_are_dots_unless_connected(ax):

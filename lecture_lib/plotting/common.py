@@ -10,9 +10,13 @@ import base64
 import io
 from typing import Any
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.backend_bases import FigureCanvasBase
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.backends.registry import backend_registry
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from numpy.typing import ArrayLike, NDArray
@@ -21,20 +25,70 @@ FloatArray = NDArray[np.float64]
 
 
 # --- figures and stills ---------------------------------------------------------------------
-def new_figure(*args: Any, **kwargs: Any) -> tuple[Figure, Any]:
-    """``plt.subplots`` without showing the figure (a demo shows it inside its widget).
+#: Keywords of ``plt.subplots`` that shape the grid of axes (the rest shape the figure).
+_SUBPLOTS_KEYWORDS = frozenset({"sharex", "sharey", "squeeze", "width_ratios", "height_ratios",
+                                "subplot_kw", "gridspec_kw"})
 
-    Under ipympl (``%matplotlib widget``) the canvas is a widget: its header, footer and
-    toolbar are hidden and its size fixed. Returns ``(fig, ax)`` as ``plt.subplots`` does
-    (``ax`` an array of axes for a grid).
+
+def new_figure(*args: Any, live: bool = False, **kwargs: Any) -> tuple[Figure, Any]:
+    """A figure and its axes, as ``plt.subplots`` makes them, without showing the figure.
+
+    By default the figure is a still: it has a plain Agg canvas and is not known to pyplot,
+    so under ipympl (``%matplotlib widget``) it opens no widget, and closing or dropping it
+    leaves no message in flight (an ipympl canvas made and closed at once is what logs
+    "No such comm" in the kernel). End a still cell with :func:`picture`.
+
+    With ``live=True`` (what the demos use) the figure gets the backend's interactive
+    canvas (:func:`live_figure`): under ipympl a widget, with its header, footer and toolbar
+    hidden and its size fixed.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for ``plt.subplots``: ``nrows``, ``ncols``, ``figsize``, ``layout``,
+        ``gridspec_kw``, ...
+    live : bool
+        False: a still figure (Agg canvas); True: the backend's interactive canvas.
+
+    Returns
+    -------
+    (Figure, Axes or ndarray of Axes)
+
+    Examples
+    --------
+    >>> fig, ax = new_figure(figsize=(3, 2))
+    >>> type(fig.canvas).__name__, fig.get_size_inches().tolist()
+    ('FigureCanvasAgg', [3.0, 2.0])
     """
+    grid = {k: kwargs.pop(k) for k in list(kwargs) if k in _SUBPLOTS_KEYWORDS}
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    ax = fig.subplots(*args, **grid)
+    return (live_figure(fig) if live else fig), ax
+
+
+def live_figure(fig: Figure) -> Figure:
+    """``fig`` with the current backend's interactive canvas, if it has only a still one.
+
+    Under ipympl (``%matplotlib widget``) the figure gets an ipympl canvas widget, with its
+    header, footer and toolbar hidden and its size fixed; pyplot does not track it (it lives
+    as long as its demo). With a non-interactive backend (Agg, inline) the figure is
+    returned as it is. A figure that already has an interactive canvas is left alone.
+    """
+    if type(fig.canvas) not in (FigureCanvasAgg, FigureCanvasBase):
+        return fig  # already interactive (e.g. made by plt.subplots)
+    module = backend_registry.load_backend_module(  # type: ignore[no-untyped-call]
+        matplotlib.get_backend())
+    canvas_class = getattr(module, "FigureCanvas", FigureCanvasAgg)
+    if issubclass(FigureCanvasAgg, canvas_class):  # Agg itself, or the inline backend
+        return fig
     with plt.ioff():
-        fig, ax = plt.subplots(*args, **kwargs)
+        module.new_figure_manager_given_figure(max(plt.get_fignums(), default=0) + 1, fig)
     canvas = fig.canvas
     if type(canvas).__module__.startswith("ipympl"):  # a clean, fixed-size canvas
         for name in ("header_visible", "footer_visible", "toolbar_visible", "resizable"):
             setattr(canvas, name, False)
-    return fig, ax
+    return fig
 
 
 def png_bytes(fig: Figure, dpi: int = 72) -> bytes:

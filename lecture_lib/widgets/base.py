@@ -22,7 +22,8 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 from ..chain import Chain
-from ..plotting import png_bytes
+from ..plotting import live_figure, png_bytes
+from .live import Blitter, GoalDrag, artists_in, blit_default, play_control, save_gif
 
 AnyChain = TypeVar("AnyChain", bound=Chain)
 
@@ -113,6 +114,22 @@ def matrix_html(name: str, A: ArrayLike, digits: int = 3) -> str:
     return f"<pre>{name} = " + f"\n{pad}".join(rows) + "</pre>"
 
 
+def iteration_axis_end(iterations: int) -> float:
+    """The right end of an error-per-iteration axis that shows ``iterations``: the next
+    multiple of 10 (of 50 past 100), plus half a step of margin.
+
+    Rounded so that most moves of a goal keep the axis as it is: then only the curves are
+    redrawn (blitted), not the whole figure.
+
+    Examples
+    --------
+    >>> iteration_axis_end(4), iteration_axis_end(25), iteration_axis_end(130)
+    (10.5, 30.5, 150.5)
+    """
+    step = 10 if iterations <= 100 else 50
+    return float(max(step, -(-int(iterations) // step) * step)) + 0.5
+
+
 # --- input checks shared by the chain demos -----------------------------------------------
 def check_chain(chain: AnyChain, e_size: int) -> AnyChain:
     """``chain`` if its e has ``e_size`` components (2: a planar arm, 3: spatial)."""
@@ -159,6 +176,9 @@ class Demo:
         values, returns the readout's HTML and what it computed (e.g. ``phi``, ``e``,
         ``J``). Wired to every control; never re-entered.
     title : str
+    blit : bool, optional
+        Redraw only the artists over a cached background (:class:`~lecture_lib.widgets.
+        live.Blitter`). Default: True, unless the environment sets ``LECTURE_LIB_BLIT=0``.
 
     Attributes
     ----------
@@ -166,6 +186,13 @@ class Demo:
         Numbers for the current state (e.g. ``e = [1.23, 0.45]``); CSS class ``ik-readout``.
     state : dict
         What ``update`` computed last, for tests.
+    plays : dict
+        An ``ipywidgets.Play`` per iteration scrubber (a control named ``step``), shown
+        beside it (CSS class ``ik-play``); not in ``controls``.
+    goal_drag : GoalDrag or None
+        Set by :meth:`enable_goal_drag`: mouse press and drag on an axes move the goal.
+    blitter : Blitter or None
+        On a live (ipympl) canvas with blitting on.
     """
 
     fig: Figure
@@ -173,17 +200,52 @@ class Demo:
     controls: dict[str, Any]
     update: Callable[..., View]
     title: str = "demo"
+    blit: bool | None = None
     readout: Any = field(init=False, repr=False)
     state: dict[str, Any] = field(init=False, default_factory=dict)
+    plays: dict[str, Any] = field(init=False, default_factory=dict, repr=False)
+    goal_drag: GoalDrag | None = field(init=False, default=None, repr=False)
+    blitter: Blitter | None = field(init=False, default=None, repr=False)
     _busy: bool = field(init=False, default=False, repr=False)
     _moved: bool = field(init=False, default=False, repr=False)
 
     def __post_init__(self) -> None:
+        self.fig = live_figure(self.fig)  # a still figure becomes live under ipympl
+        if self.blit is None:
+            self.blit = blit_default()
+        if self.blit and self.live:
+            self.blitter = Blitter(self.fig, artists_in(self.artists))
         self.readout = widgets.HTML()
         self.readout.add_class("ik-readout")
         for control in self.controls.values():
             control.observe(self._on_change, names="value")
         self._refresh()
+        step = self.controls.get("step")
+        if isinstance(step, widgets.IntSlider):  # an iteration scrubber: give it a Play
+            self.plays["step"] = play_control(step)  # after the first update: its range
+
+    @property
+    def live(self) -> bool:
+        """True when the figure's canvas is a widget (ipympl), i.e. shown live."""
+        return isinstance(self.fig.canvas, widgets.DOMWidget)
+
+    def enable_goal_drag(self, ax: Any, x: str = "goal_x", y: str = "goal_y") -> GoalDrag:
+        """Let a mouse press or drag on ``ax`` set the sliders ``x`` and ``y`` (the goal).
+
+        Keyboard and sliders keep working; ``demo.goal_drag.press(x, y)`` and ``.drag(x, y)``
+        do what the mouse does, for tests.
+        """
+        def move(gx: float, gy: float) -> None:
+            self.set(**{x: gx, y: gy})
+
+        self.goal_drag = GoalDrag(ax, self.controls[x], self.controls[y], move)
+        return self.goal_drag
+
+    def save_gif(self, path: Any, control: str = "step", fps: int = 4, dpi: int = 80,
+                 values: Any = None) -> Any:
+        """The animation over ``control`` (default: the iterations) as a GIF file; see
+        :func:`~lecture_lib.widgets.live.save_gif`. Returns the path."""
+        return save_gif(self, path, control=control, fps=fps, dpi=dpi, values=values)
 
     def values(self) -> dict[str, Any]:
         """The current value of every control."""
@@ -222,7 +284,9 @@ class Demo:
             self._busy = False
         self.readout.value = text
         self.state = dict(state)
-        if isinstance(self.fig.canvas, widgets.DOMWidget):  # a live ipympl canvas
+        if self.blitter is not None:  # a live canvas: only the artists, over the background
+            self.blitter.refresh()
+        elif self.live:
             self.fig.canvas.draw_idle()  # a non-interactive canvas renders on savefig
 
     @cached_property
@@ -230,7 +294,9 @@ class Demo:
         """The whole demo as one widget: controls, then the figure, then the readout."""
         canvas = self.fig.canvas
         figure = canvas if isinstance(canvas, widgets.DOMWidget) else widgets.Output()
-        return widgets.VBox([widgets.VBox(list(self.controls.values())), figure, self.readout])
+        rows = [widgets.HBox([c, self.plays[name]]) if name in self.plays else c
+                for name, c in self.controls.items()]
+        return widgets.VBox([widgets.VBox(rows), figure, self.readout])
 
     def png(self, dpi: int = 72) -> bytes:
         """The figure as it is now, as PNG bytes."""

@@ -40,7 +40,7 @@ def chain_figure(chain: Chain, figsize: tuple[float, float]) -> tuple[Figure, Ax
     if spatial:  # 3-D axes, with little margin: they need the room
         kw = {"subplot_kw": {"projection": "3d"},
               "gridspec_kw": {"left": 0.02, "right": 0.92, "bottom": 0.06, "top": 0.94}}
-    fig, ax = plotting.new_figure(figsize=figsize, **kw)
+    fig, ax = plotting.new_figure(live=True, figsize=figsize, **kw)
     # in 3-D, a box a little smaller than the full reach: the chain shows larger, and only
     # a (nearly) stretched pose pokes out of it
     reach = chain.reach

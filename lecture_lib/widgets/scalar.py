@@ -14,7 +14,7 @@ from .._validation import FloatArray
 from ..analysis import path_derivatives
 from ..derivatives import derivative
 from ..descent import gradient_descent
-from .base import Demo, View, int_slider, slider
+from .base import Demo, View, int_slider, iteration_axis_end, slider
 
 ScalarFunction = Callable[[float], Any]
 
@@ -64,7 +64,7 @@ def secant_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = N
                 "dx": slider("dx", dx, *dx_range, step=0.001, description="Δx",
                              readout_format=".3f")}
     lo, hi = x_range[0] - 0.5, x_range[1] + dx_range[1]
-    fig, ax = plotting.new_figure(figsize=(6, 4))
+    fig, ax = plotting.new_figure(live=True, figsize=(6, 4))
     artists = {"curve": plotting.draw_function(ax, func, lo, hi)}
     artists["tangent"] = plotting.draw_tangent(ax, x, func(x), slope(x),
                                                label="tangent, slope df/dx")
@@ -135,7 +135,7 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
     def descend(x0: float, goal: float, beta: float) -> Any:
         return gradient_descent(func, x0, goal, dfdx, beta, tol, max_iter)
 
-    fig, (ax, ax_err) = plotting.new_figure(1, 2, figsize=(9, 3.8), width_ratios=(3, 2))
+    fig, (ax, ax_err) = plotting.new_figure(1, 2, figsize=(9, 3.8), width_ratios=(3, 2), live=True)
     artists: dict[str, Any] = {"curve": plotting.draw_function(ax, func, *x_range),
                                "goal": plotting.draw_goal(ax, goal)}
     r0 = descend(x0, goal, beta)
@@ -163,7 +163,7 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
         errors = np.abs(goal - r.fs)
         plotting.update_convergence({"errors": artists["errors"]}, errors[: k + 1], floor=1e-17)
         plotting.update_points(artists["error_now"], [k, max(errors[k], 1e-17)])
-        ax_err.set_xlim(-0.5, max(r.iterations, 1) + 0.5)
+        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations))
         return (f"step {k} of {r.iterations}: x<sub>{k}</sub> = {r.xs[k]:.6f}, "
                 f"f(x<sub>{k}</sub>) = {r.fs[k]:.6f}, |g − f| = {errors[k]:.2e}"
                 f"<br>status: <b>{r.status}</b> after {r.iterations} iterations, "
@@ -225,7 +225,7 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
     def position(t: float) -> FloatArray:
         return np.asarray(path(np.array([t])), dtype=float)
 
-    fig, ax = plotting.new_figure(figsize=(5.5, 4.5))
+    fig, ax = plotting.new_figure(live=True, figsize=(5.5, 4.5))
     artists: dict[str, Any] = {"path": plotting.draw_points(
         ax, [position(s) for s in np.linspace(*t_range, 400)], connect=True, color="0.6",
         label="r(t)")}

@@ -17,7 +17,17 @@ from .. import plotting
 from .._validation import FloatArray
 from ..chain import Chain, planar_arm
 from ..ik import default_phi0, solve_ik
-from .base import Demo, View, check_chain, int_slider, pose, slider, toggle, vector_text
+from .base import (
+    Demo,
+    View,
+    check_chain,
+    int_slider,
+    iteration_axis_end,
+    pose,
+    slider,
+    toggle,
+    vector_text,
+)
 from .chains import chain_figure
 
 if TYPE_CHECKING:
@@ -64,7 +74,11 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
     shows the arm at iteration k (the start pose faint), the end effector's path
     e(Φ₀) … e(Φ_k) and the goal; the right panel the error |g − e| per iteration (log
     scale), iteration k marked. With ``step`` at its right end, the scrubber follows the
-    last iteration when a new solve takes more steps.
+    last iteration when a new solve takes more steps. A mouse press or drag on the left
+    panel moves the goal there (``demo.goal_drag``); every solve still starts from Φ₀, so
+    the scrubber always shows the lecture's loop from the same start. The ``play`` button
+    (``demo.plays["step"]``) animates the iterations; ``demo.save_gif(path)`` writes them
+    to a GIF.
 
     Parameters
     ----------
@@ -100,7 +114,8 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
     }
 
     fig, (ax, ax_err) = plotting.new_figure(
-        1, 2, figsize=(9.0, 4.0), gridspec_kw={"width_ratios": [1.0, 1.1], "wspace": 0.35})
+        1, 2, figsize=(9.0, 4.0), gridspec_kw={"width_ratios": [1.0, 1.1], "wspace": 0.35},
+        live=True)
     plotting.frame_chain(ax, arm, margin=0.2 * reach)  # room for every goal
     ax.set_title(title)
     plotting.draw_workspace(ax, arm, color="0.6", linestyle=":", linewidth=1)
@@ -149,14 +164,16 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
         errors = np.maximum(r.errors, 1e-16)
         plotting.update_convergence(curves, errors)
         plotting.update_points(artists["current"], [k, errors[k]])
-        ax_err.set_xlim(-0.5, max(r.iterations, 1) + 0.5)
+        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations))
         return (f"<code>{r.method}: status = {r.status}, iterations = {r.iterations}, "
                 f"best error = {r.error:.2e}</code><br>"
                 f"<code>iteration k = {k}: Φ = {vector_text(phi)}, e = {vector_text(e)}, "
                 f"|g − e| = {r.errors[k]:.2e}</code>",
                 {"result": r, "k": k, "phi": phi, "e": e, "path": path, "goal": goal})
 
-    return Demo(fig, artists, controls, update, title=title)
+    demo = Demo(fig, artists, controls, update, title=title)
+    demo.enable_goal_drag(ax)
+    return demo
 
 
 def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: float = 1.0,
@@ -169,6 +186,11 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
     the left panel draws the arm at each result's ``phi`` (one color per method, see
     :data:`~lecture_lib.plotting.METHOD_COLORS`), the right panel its ``errors`` per
     iteration, and the readout lists status, iterations and final error.
+
+    A mouse press or drag on the left panel moves the goal (``demo.goal_drag``). While the
+    mouse drags, each method starts from its own last answer (a warm start: the arms
+    follow the hand in a few iterations each, and the readout says so); a press, a
+    release or a slider move solves from the common start Φ₀ again.
 
     Parameters
     ----------
@@ -197,7 +219,7 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
     controls = goal_sliders([goal_x, goal_y], -lim, lim, css="goal-{}",
                             description="goal {}")
 
-    fig, (ax_arm, ax_err) = plotting.new_figure(1, 2, figsize=(9.0, 4.0),
+    fig, (ax_arm, ax_err) = plotting.new_figure(1, 2, figsize=(9.0, 4.0), live=True,
                                                 gridspec_kw={"width_ratios": [1.0, 1.1]})
     ax_arm.set(aspect="equal", xlim=(-lim, lim), ylim=(-lim, lim))
     ax_arm.set_title("solutions from the same start", fontsize="medium")
@@ -218,28 +240,37 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
     ax_err.set_ylim(1e-12, 10 * lim)
     fig.tight_layout()
 
+    last: dict[str, FloatArray] = {}
+    drag: dict[str, Any] = {}
+
     def update(**values: float) -> View:
         goal = _goal(values)
         plotting.update_points(goal_marker, goal)
-        results = {m: solve_ik(arm, goal, phi0=start, method=m, tol=tol, max_iter=max_iter,
-                                restarts=0)
+        warm = bool(drag.get("demo") and drag["demo"].goal_drag.warm)
+        results = {m: solve_ik(arm, goal, phi0=last[m] if warm else start, method=m,
+                               tol=tol, max_iter=max_iter, restarts=0)
                    for m in names}
+        last.update({m: r.phi for m, r in results.items()})
         for m, r in results.items():
             plotting.update_chain(arms[m], arm, r.phi)
         plotting.update_convergence(curves, {m: r.errors for m, r in results.items()})
         longest = max(r.iterations for r in results.values())
-        ax_err.set_xlim(-0.5, max(longest, 1) + 0.5)
+        ax_err.set_xlim(-0.5, iteration_axis_end(longest))
         rows = "".join(
             f"<tr><td style='color:{to_hex(plotting.METHOD_COLORS[m])}'><b>{m}</b></td>"
             f"<td>{r.status}</td><td>{r.iterations}</td><td>{r.error:.1e}</td></tr>"
             for m, r in results.items())
-        return (f"g = ({goal[0]:.2f}, {goal[1]:.2f})<table><tr><th>method</th>"
+        origin = " (dragging: each from its last answer)" if warm else ""
+        return (f"g = ({goal[0]:.2f}, {goal[1]:.2f}){origin}<table><tr><th>method</th>"
                 f"<th>status</th><th>iterations</th><th>|g − e|</th></tr>{rows}</table>",
                 {"goal": goal, "results": results,
-                 "phi": {m: r.phi for m, r in results.items()}})
+                 "phi": {m: r.phi for m, r in results.items()}, "warm": warm})
 
-    return Demo(fig, {"arms": arms, "curves": curves, "goal": goal_marker}, controls, update,
+    demo = Demo(fig, {"arms": arms, "curves": curves, "goal": goal_marker}, controls, update,
                 title="ik_methods_demo")
+    drag["demo"] = demo
+    demo.enable_goal_drag(ax_arm)
+    return demo
 
 
 def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,

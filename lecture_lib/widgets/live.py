@@ -1,0 +1,264 @@
+"""What makes a demo feel live: blitted redraws, Play controls, GIF export, a draggable goal.
+
+- :class:`Blitter`: after one full draw, the figure's static part (axes, ticks, legend,
+  workspace) is kept as a background; a slider move restores it and draws only the
+  demo's own artists over it, so the kernel renders a few lines instead of the figure.
+  A change of axis limits, size or dpi falls back to one full draw, which renews the
+  background.
+- :func:`play_control`: an ``ipywidgets.Play`` linked (in the browser) to an iteration
+  scrubber, which animates the solver's path.
+- :func:`save_gif`: the same animation written to a GIF by matplotlib's Pillow writer.
+- :class:`GoalDrag`: mouse press and drag on the canvas move a goal's sliders.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import ipywidgets as widgets  # type: ignore[import-untyped]
+from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+#: ``LECTURE_LIB_BLIT=0`` turns blitting off (every move redraws the whole figure): for
+#: measuring the difference, never needed otherwise.
+BLIT_ENV = "LECTURE_LIB_BLIT"
+
+
+def blit_default() -> bool:
+    """True unless the environment sets ``LECTURE_LIB_BLIT=0``."""
+    return os.environ.get(BLIT_ENV, "1") != "0"
+
+
+def artists_in(tree: Any) -> list[Artist]:
+    """Every matplotlib Artist in a nest of dicts, lists, tuples and dataclasses, once each,
+    in the order found."""
+    found: dict[int, Artist] = {}
+
+    def walk(node: Any) -> None:
+        if isinstance(node, Artist):
+            found.setdefault(id(node), node)
+        elif isinstance(node, Mapping):
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, (list, tuple)):
+            for value in node:
+                walk(value)
+        elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+            for f in dataclasses.fields(node):
+                walk(getattr(node, f.name))
+
+    walk(tree)
+    return list(found.values())
+
+
+class Blitter:
+    """Redraw only ``artists`` over a cached background of ``fig``.
+
+    The artists are marked animated: a full draw (``fig.canvas.draw``) leaves them out,
+    this class copies the result as the background and then draws them on top. Still
+    images (``savefig``) include animated artists, so a demo's PNG is unchanged.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure with an Agg-based canvas (ipympl's is one).
+    artists : iterable of Artist
+        What the demo moves; drawn in their z-order.
+
+    Attributes
+    ----------
+    full_draws, blits : int
+        How many refreshes needed a full draw and how many were blitted.
+    """
+
+    def __init__(self, fig: Figure, artists: Iterable[Artist]) -> None:
+        self.fig = fig
+        self.artists = sorted(artists, key=lambda a: a.get_zorder())
+        for artist in self.artists:
+            artist.set_animated(True)
+        self.background: Any = None
+        self._key: tuple[Any, ...] | None = None
+        self.full_draws = 0
+        self.blits = 0
+        fig.canvas.mpl_connect("draw_event", self._on_draw)
+
+    def _layout_key(self) -> tuple[Any, ...]:
+        """What the background depends on: size, dpi, every axes' limits and 3-D view."""
+        views = tuple((tuple(ax.viewLim.bounds), getattr(ax, "elev", None),
+                       getattr(ax, "azim", None)) for ax in self.fig.axes)
+        return (tuple(self.fig.bbox.bounds), self.fig.dpi, views)
+
+    def _on_draw(self, event: Any) -> None:
+        canvas = self.fig.canvas
+        if canvas.is_saving():  # a savefig at another dpi: not the live background
+            return
+        self.background = canvas.copy_from_bbox(self.fig.bbox)  # type: ignore[attr-defined]
+        self._key = self._layout_key()
+        self._draw_artists()
+
+    def _draw_artists(self) -> None:
+        for artist in self.artists:
+            if not artist.get_visible():
+                continue
+            if hasattr(artist, "do_3d_projection"):  # 3-D collections project first
+                artist.do_3d_projection()
+            axes = artist.axes
+            if axes is not None:
+                axes.draw_artist(artist)
+            else:
+                self.fig.draw_artist(artist)
+
+    def refresh(self) -> str:
+        """Show the artists as they are now: ``"blit"``, or ``"draw"`` (a full draw is
+        requested: no background yet, or the limits, size or dpi changed)."""
+        canvas = self.fig.canvas
+        if self.background is None or self._key != self._layout_key():
+            self.full_draws += 1
+            canvas.draw_idle()
+            return "draw"
+        canvas.restore_region(self.background)  # type: ignore[attr-defined]
+        self._draw_artists()
+        canvas.blit(self.fig.bbox)
+        self.blits += 1
+        return "blit"
+
+
+def play_control(scrubber: Any, interval: int = 250, name: str = "play") -> Any:
+    """An ``ipywidgets.Play`` that moves ``scrubber`` (an IntSlider) from its min to its max.
+
+    The two are linked in the browser (``jslink``), so the animation runs at ``interval``
+    ms per frame without a round trip per frame; the range follows the scrubber's. CSS
+    class ``ik-play``.
+
+    Returns
+    -------
+    ipywidgets.Play
+    """
+    if interval < 1:
+        raise ValueError(f"interval must be a positive number of ms, got {interval!r}")
+    play = widgets.Play(value=scrubber.value, min=scrubber.min, max=scrubber.max, step=1,
+                        interval=interval, description="play")
+    play.add_class("ik-" + name.replace("_", "-"))
+    widgets.jslink((play, "value"), (scrubber, "value"))
+    widgets.jslink((scrubber, "min"), (play, "min"))
+    widgets.jslink((scrubber, "max"), (play, "max"))
+    return play
+
+
+def save_gif(demo: Any, path: str | os.PathLike[str], control: str = "step",
+             fps: int = 4, dpi: int = 80, values: Iterable[Any] | None = None) -> Path:
+    """Write the animation of ``demo`` over ``control`` (default: every iteration) to a GIF.
+
+    Uses matplotlib's :class:`~matplotlib.animation.PillowWriter` (no ffmpeg needed). The
+    control is left where it was.
+
+    Parameters
+    ----------
+    demo : Demo
+        A :class:`~lecture_lib.widgets.Demo` (anything with ``controls``, ``fig``, ``set``).
+    path : str or path-like
+        Where to write, e.g. ``"ik_path.gif"``.
+    control : str
+        The control to sweep, by name (``demo.controls[control]``).
+    fps : int
+        Frames per second.
+    dpi : int
+    values : iterable, optional
+        The control values, one per frame. Default: the control's min to max, step 1
+        (an iteration scrubber's every iteration).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    if control not in demo.controls:
+        raise KeyError(f"control must be one of {sorted(demo.controls)}, got {control!r}")
+    if not fps >= 1:
+        raise ValueError(f"fps must be at least 1 frame per second, got {fps!r}")
+    slider = demo.controls[control]
+    frames = list(range(slider.min, slider.max + 1) if values is None else values)
+    if not frames:
+        raise ValueError("values must hold at least one frame")
+    before = slider.value
+    path = Path(path)
+
+    def frame(value: Any) -> list[Artist]:
+        demo.set(**{control: value})
+        return []
+
+    animation = FuncAnimation(demo.fig, frame, frames=frames, repeat=False, blit=False,
+                              cache_frame_data=False)
+    try:
+        animation.save(path, writer=PillowWriter(fps=fps), dpi=dpi)
+    finally:
+        demo.set(**{control: before})
+    return path
+
+
+class GoalDrag:
+    """Mouse press and drag on ``ax`` set the goal sliders ``x`` and ``y``.
+
+    A press inside ``ax`` moves the goal there; moving with the button held drags it.
+    Values are clipped to the sliders' ranges; the sliders then drive the demo as if moved
+    by hand (a warm start, where the demo solves from its last pose). ``press`` and
+    ``drag`` take data coordinates, for tests without a mouse.
+
+    Parameters
+    ----------
+    ax : Axes
+    x, y : ipywidgets.FloatSlider
+    set_values : callable
+        ``set_values(x=..., y=...)``: moves both sliders in one update (``Demo.set``).
+    """
+
+    def __init__(self, ax: Axes, x: Any, y: Any, set_values: Callable[[float, float], Any]
+                 ) -> None:
+        self.ax, self.x, self.y, self._set = ax, x, y, set_values
+        self.dragging = False
+        self.warm = False  # True while the mouse drags (not on the press itself)
+        self.moves = 0
+        canvas = ax.figure.canvas
+        canvas.mpl_connect("button_press_event", self._on_press)
+        canvas.mpl_connect("motion_notify_event", self._on_motion)
+        canvas.mpl_connect("button_release_event", self._on_release)
+
+    def _clip(self, slider: Any, v: float) -> float:
+        return float(min(max(round(v / slider.step) * slider.step, slider.min), slider.max))
+
+    def press(self, x: float, y: float) -> None:
+        """Move the goal to (x, y) and start dragging."""
+        self.dragging, self.warm = True, False
+        self._move(x, y)
+
+    def drag(self, x: float, y: float) -> None:
+        """Move the goal to (x, y) while dragging (``warm`` is True during the move)."""
+        self.warm = self.dragging
+        try:
+            self._move(x, y)
+        finally:
+            self.warm = False
+
+    def release(self) -> None:
+        """Stop dragging."""
+        self.dragging = self.warm = False
+
+    def _move(self, x: float, y: float) -> None:
+        self.moves += 1
+        self._set(self._clip(self.x, x), self._clip(self.y, y))
+
+    def _on_press(self, event: Any) -> None:
+        if event.inaxes is self.ax and event.button == 1 and event.xdata is not None:
+            self.press(event.xdata, event.ydata)
+
+    def _on_motion(self, event: Any) -> None:
+        if self.dragging and event.inaxes is self.ax and event.xdata is not None:
+            self.drag(event.xdata, event.ydata)
+
+    def _on_release(self, event: Any) -> None:
+        self.release()

@@ -1,0 +1,201 @@
+"""Live feel without a browser: blitted redraws, Play controls, GIF export, dragging the goal.
+
+The blitting tests give a demo's figure a real ipympl canvas (the widget the browser shows)
+with the front end simulated: a full draw first (what the browser asks for), then every
+slider move must send a new image without a full draw, and that image must be the one a
+full draw would give.
+"""
+
+import io
+
+import ipywidgets
+import numpy as np
+import pytest
+from ipympl.backend_nbagg import Canvas, FigureManager
+from PIL import Image
+
+import lecture_lib as ll
+from lecture_lib import widgets
+from lecture_lib.widgets.live import Blitter, artists_in
+
+DEMOS = ["fk_demo", "jacobian_demo", "jacobian3d_demo", "ik_demo", "ik_methods_demo",
+         "follow_demo", "secant_demo", "descent_demo", "velocity_demo"]
+
+
+def with_ipympl_canvas(demo):
+    """Give ``demo`` an ipympl canvas as a browser would see it; returns the sent images."""
+    canvas = Canvas(demo.fig)
+    FigureManager(canvas, 1)
+    canvas.syncing_data_url = False  # the front end is "there" ...
+    canvas._image_mode = "diff"      # ... and asked for diff images
+    sent = []
+    canvas.send_binary = lambda data: sent.append(bytes(data))
+    canvas.draw_idle = canvas.draw  # the front end answers a draw request at once
+    demo.blitter = Blitter(demo.fig, artists_in(demo.artists))
+    canvas.draw()
+    return canvas, sent
+
+
+def rgba(canvas):
+    return np.asarray(canvas.get_renderer().buffer_rgba()).copy()
+
+
+def first_slider(demo):
+    return next((k, c) for k, c in demo.controls.items()
+                if isinstance(c, ipywidgets.FloatSlider))
+
+
+@pytest.mark.parametrize("name", DEMOS)
+def test_a_slider_move_is_blitted_and_shows_what_a_full_draw_shows(name):
+    demo = getattr(widgets, name)()
+    canvas, sent = with_ipympl_canvas(demo)
+    key, control = first_slider(demo)
+    move = {key: control.value + 10 * control.step}
+    if "step" in demo.controls:  # a new solve may need a longer error axis: scrub instead
+        move = {"step": demo.controls["step"].value - 1}
+    n_sent, draws = len(sent), demo.blitter.full_draws
+    demo.set(**move)
+    assert demo.blitter.blits == 1 and demo.blitter.full_draws == draws, (
+        "a small slider move needed a full draw")
+    assert len(sent) == n_sent + 1, "no image went to the browser"
+    blitted = rgba(canvas)
+    canvas.draw()  # the same state drawn in full
+    np.testing.assert_array_equal(blitted, rgba(canvas))
+
+
+def test_changed_limits_fall_back_to_one_full_draw():
+    fig, ax = ll.plotting.new_figure()
+    canvas = Canvas(fig)
+    FigureManager(canvas, 1)
+    (line,) = ax.plot([0, 1], [0, 1])
+    blitter = Blitter(fig, [line])
+    assert blitter.refresh() == "draw"  # no background yet
+    canvas.draw()
+    line.set_ydata([1, 0])
+    assert blitter.refresh() == "blit"
+    ax.set_xlim(0, 5)  # what a much longer solve does to an error axis
+    assert blitter.refresh() == "draw"
+    canvas.draw()
+    assert blitter.refresh() == "blit" and (blitter.blits, blitter.full_draws) == (2, 2)
+
+
+def test_blitting_can_be_turned_off(monkeypatch):
+    monkeypatch.setenv("LECTURE_LIB_BLIT", "0")
+    assert widgets.live.blit_default() is False
+    monkeypatch.setenv("LECTURE_LIB_BLIT", "1")
+    assert widgets.live.blit_default() is True
+
+
+def test_still_image_includes_the_animated_artists():
+    demo = widgets.fk_demo(ll.planar_arm([1.0, 1.0]), phi=[0.0, 0.0])
+    with_ipympl_canvas(demo)
+    assert demo.artists["chain"]["links"].get_animated()
+    png = Image.open(io.BytesIO(demo.png())).convert("L")
+    bare = widgets.fk_demo(ll.planar_arm([1.0, 1.0]), phi=[0.0, 0.0])
+    for artist in artists_in(bare.artists):
+        artist.set_visible(False)
+    without = Image.open(io.BytesIO(bare.png())).convert("L")
+    assert np.sum(np.asarray(png) != np.asarray(without)) > 100  # the arm is in the PNG
+
+
+def test_artists_in_finds_every_artist_once():
+    demo = widgets.ik_methods_demo()
+    found = artists_in(demo.artists)
+    assert len(found) == len({id(a) for a in found})
+    assert demo.artists["goal"] in found
+    assert all(a in found for a in demo.artists["curves"].values() if hasattr(a, "draw"))
+
+
+@pytest.mark.parametrize("name", ["ik_demo", "descent_demo"])
+def test_every_iteration_scrubber_has_a_linked_play(name):
+    demo = getattr(widgets, name)()
+    play, step = demo.plays["step"], demo.controls["step"]
+    assert isinstance(play, ipywidgets.Play) and "ik-play" in play._dom_classes
+    assert (play.min, play.max, play.value) == (step.min, step.max, step.value)
+    links = [w for w in ipywidgets.Widget.widgets.values()
+             if isinstance(w, ipywidgets.jslink.__globals__["Link"])
+             and w.source[0] is play and w.target[0] is step]
+    assert links, "Play not linked to the scrubber"
+    assert "play" not in demo.controls  # the saved text/plain names the controls only
+    row = demo.widget.children[0].children[list(demo.controls).index("step")]
+    assert play in row.children and step in row.children
+
+
+def test_demos_without_a_scrubber_have_no_play():
+    assert widgets.fk_demo().plays == {}
+
+
+def test_play_rejects_a_bad_interval():
+    with pytest.raises(ValueError, match="interval"):
+        widgets.live.play_control(widgets.int_slider("step", 0, 0, 3), interval=0)
+
+
+def test_save_gif_writes_every_iteration_and_restores_the_scrubber(tmp_path):
+    demo = widgets.ik_demo()
+    k = demo.controls["step"].value
+    path = demo.save_gif(tmp_path / "path.gif", fps=5)
+    gif = Image.open(path)
+    assert gif.format == "GIF" and gif.n_frames == demo.state["result"].iterations + 1
+    assert demo.controls["step"].value == k and demo.state["k"] == k
+    frames = []
+    for i in (0, gif.n_frames - 1):
+        gif.seek(i)
+        frames.append(np.asarray(gif.convert("L")))
+    assert np.sum(frames[0] != frames[1]) > 100  # the arm moved between first and last
+
+
+def test_save_gif_names_a_bad_control(tmp_path):
+    with pytest.raises(KeyError, match="control"):
+        widgets.ik_demo().save_gif(tmp_path / "x.gif", control="nope")
+    with pytest.raises(ValueError, match="fps"):
+        widgets.ik_demo().save_gif(tmp_path / "x.gif", fps=0)
+
+
+def test_pressing_and_dragging_moves_the_goal_and_the_arm_follows():
+    demo = widgets.ik_demo()
+    drag = demo.goal_drag
+    drag.press(0.3, 1.2)
+    assert np.allclose(demo.state["goal"], [0.3, 1.2])
+    assert demo.controls["goal_x"].value == pytest.approx(0.3)
+    for x in np.linspace(0.3, 1.0, 8):
+        drag.drag(x, 1.2)
+    drag.release()
+    r = demo.state["result"]
+    assert np.allclose(demo.state["goal"], [1.0, 1.2]) and r.status == "converged"
+    assert np.linalg.norm(demo.state["e"] - [1.0, 1.2]) < 1e-6  # the arm is at the goal
+    drag.drag(5.0, -5.0)  # not dragging any more: a move without the button still sets it
+    lo = demo.controls["goal_y"].min
+    assert demo.state["goal"][1] == pytest.approx(lo)  # clipped to the slider's range
+
+
+def test_mouse_events_on_the_canvas_drive_the_drag():
+    from matplotlib.backend_bases import MouseEvent
+
+    demo = widgets.ik_demo()
+    ax = demo.fig.axes[0]
+    demo.fig.canvas.draw()
+    x, y = ax.transData.transform((0.4, 0.9))
+    MouseEvent("button_press_event", demo.fig.canvas, x, y, button=1)._process()
+    assert np.allclose(demo.state["goal"], [0.4, 0.9], atol=0.011)
+    x, y = ax.transData.transform((0.6, 0.9))
+    MouseEvent("motion_notify_event", demo.fig.canvas, x, y, button=1)._process()
+    MouseEvent("button_release_event", demo.fig.canvas, x, y, button=1)._process()
+    assert np.allclose(demo.state["goal"], [0.6, 0.9], atol=0.011)
+    assert not demo.goal_drag.dragging
+    x, y = demo.fig.axes[1].transData.transform((3, 1e-3))  # on the error panel: ignored
+    MouseEvent("button_press_event", demo.fig.canvas, x, y, button=1)._process()
+    assert np.allclose(demo.state["goal"], [0.6, 0.9], atol=0.011)
+
+
+def test_methods_demo_warm_starts_while_dragging_only():
+    demo = widgets.ik_methods_demo()
+    demo.goal_drag.press(1.0, 1.0)
+    cold = {m: r.iterations for m, r in demo.state["results"].items()}
+    assert demo.state["warm"] is False
+    demo.goal_drag.drag(1.02, 1.0)
+    assert demo.state["warm"] is True and "dragging" in demo.readout.value
+    warm = {m: r.iterations for m, r in demo.state["results"].items()}
+    assert sum(warm.values()) < sum(cold.values())  # a small move from the last answer
+    demo.goal_drag.release()
+    demo.set(goal_x=1.02)
+    assert demo.state["warm"] is False and "dragging" not in demo.readout.value
