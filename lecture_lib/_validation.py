@@ -49,6 +49,30 @@ def _float_array(name: str, value: object, what: str) -> FloatArray:
         raise TypeError(f"{name} must be {what} of numbers, got {value!r}") from None
 
 
+def function_values(name: str, value: object) -> FloatArray:
+    """What a caller's function ``name`` returned, as a float array of any shape; NaN and inf
+    are kept for the caller to judge. Text, complex numbers and other objects are a
+    TypeError, a number too large for a float a ValueError, each naming the function."""
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must return real numbers, got text: {value!r}")
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must return real numbers, got {value!r}") from None
+    kind = raw.dtype.kind
+    if kind == "c" or (kind == "O" and any(isinstance(v, complex) for v in raw.flat)):
+        raise TypeError(f"{name} must return real numbers, got a complex value: {value!r}")
+    if kind in "USaV" or (kind == "O" and any(isinstance(v, (str, bytes)) for v in raw.flat)):
+        raise TypeError(f"{name} must return real numbers, got {value!r}")
+    try:
+        return np.asarray(raw, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{name} must return finite numbers, got a value too large for a "
+                         f"float") from None
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must return real numbers, got {value!r}") from None
+
+
 def as_vector(name: str, value: object, size: int | None = None) -> FloatArray:
     """Return ``value`` as a finite float vector of shape ``(size,)``, or raise naming ``name``."""
     arr = _float_array(name, value, "a sequence")

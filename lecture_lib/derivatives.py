@@ -15,7 +15,16 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import FloatArray, as_array, as_float, as_vector, check_callable, check_choice
+from ._validation import (
+    FloatArray,
+    as_array,
+    as_float,
+    as_stack,
+    as_vector,
+    check_callable,
+    check_choice,
+    function_values,
+)
 
 METHODS = ("forward", "backward", "central")
 _EPS = np.finfo(float).eps
@@ -35,7 +44,7 @@ def default_step(x: ArrayLike, method: str = "central") -> FloatArray:
     6.055e-04
     """
     check_choice("method", method, METHODS)
-    scale: FloatArray = np.maximum(1.0, np.abs(np.asarray(x, dtype=np.float64)))
+    scale: FloatArray = np.maximum(1.0, np.abs(as_stack("x", x, ())))
     base = float(np.sqrt(_EPS) if method in ("forward", "backward") else np.cbrt(_EPS))
     return base * scale
 
@@ -52,11 +61,7 @@ def _difference(f: Callable[[float], float], x: float, h: float, method: str) ->
 
 def _quotient(f: Callable[[float], float], x: float, h: float, method: str) -> FloatArray:
     def val(t: float) -> FloatArray:
-        out = f(t)
-        try:
-            return np.asarray(out, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise TypeError(f"f must return numbers, got {out!r}") from None
+        return function_values("f", f(t))
 
     if method == "forward":
         return (val(x + h) - val(x)) / h
@@ -152,22 +157,28 @@ def numerical_jacobian(
 def _jacobian_columns(
     f: Callable[[FloatArray], ArrayLike], x: FloatArray, hs: FloatArray, method: str
 ) -> FloatArray:
-    f0 = np.atleast_1d(np.asarray(f(x), dtype=np.float64))
+    f0 = np.atleast_1d(function_values("f", f(x)))
     if f0.ndim != 1:
         raise ValueError(f"f must return a vector, got an array of shape {f0.shape}")
+
+    def val(t: FloatArray) -> FloatArray:
+        out = np.atleast_1d(function_values("f", f(t)))
+        if out.shape != f0.shape:
+            raise ValueError(f"f must return the same shape at every x: {f0.shape} at x, "
+                             f"{out.shape} at x = {t.tolist()}")
+        return out
+
     J = np.empty((f0.size, x.size))
     for j in range(x.size):
         step = np.zeros_like(x)
         step[j] = hs[j]
         if method == "forward":
-            col = (np.asarray(f(x + step), dtype=np.float64) - f0) / hs[j]
+            col = (val(x + step) - f0) / hs[j]
         elif method == "backward":
-            col = (f0 - np.asarray(f(x - step), dtype=np.float64)) / hs[j]
+            col = (f0 - val(x - step)) / hs[j]
         else:
-            col = (np.asarray(f(x + step), dtype=np.float64)
-                   - np.asarray(f(x - step), dtype=np.float64))
-            col = col / (2.0 * hs[j])
-        J[:, j] = np.reshape(col, f0.shape)
+            col = (val(x + step) - val(x - step)) / (2.0 * hs[j])
+        J[:, j] = col
     if not np.all(np.isfinite(J)):
         raise ValueError(f"f is not finite near x = {x.tolist()}: no Jacobian there")
     return J

@@ -14,7 +14,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import FloatArray, as_float, check_beta, check_callable, check_max_iter, check_tol
+from ._validation import (
+    FloatArray,
+    as_float,
+    check_beta,
+    check_callable,
+    check_max_iter,
+    check_tol,
+    function_values,
+)
 from .derivatives import derivative
 
 STATUSES = ("converged", "max_iter", "stalled")
@@ -134,7 +142,7 @@ def gradient_descent(
 
     def value(x: float) -> float:
         with np.errstate(all="ignore"):  # non-finite values end the descent as "stalled"
-            fx = np.asarray(f(x), dtype=np.float64)
+            fx = function_values("f", f(x))
         if fx.ndim != 0:
             raise ValueError(f"f must return a scalar, got an array of shape {fx.shape}")
         return float(fx)
@@ -146,7 +154,7 @@ def gradient_descent(
             except ValueError:
                 return float("nan")
         with np.errstate(all="ignore"):
-            s = np.asarray(dfdx(x), dtype=np.float64)
+            s = function_values("dfdx", dfdx(x))
         if s.ndim != 0:
             raise ValueError(f"dfdx must return a scalar, got an array of shape {s.shape}")
         return float(s)
@@ -154,6 +162,9 @@ def gradient_descent(
     f_i = value(x)
     if not np.isfinite(f_i):
         raise ValueError(f"f(x0) must be finite, got {f_i} at x0 = {x}")
+    if not np.isfinite(g - f_i):
+        raise ValueError(f"goal - f(x0) must be finite, but goal = {g} and f(x0) = {f_i} "
+                         f"(at x0 = {x}) are too far apart for a float")
     xs: list[float] = [x]
     fs: list[float] = [f_i]
     slopes: list[float] = []
@@ -175,7 +186,7 @@ def gradient_descent(
         with np.errstate(all="ignore"):
             x_next = x + beta * (g - f_i) / s_i  # take step along Δx
         f_next = value(x_next) if np.isfinite(x_next) else float("nan")
-        if not np.isfinite(f_next) or x_next == x:
+        if not np.isfinite(f_next) or not np.isfinite(g - f_next) or x_next == x:
             status = "stalled"
             break
         x, f_i = x_next, f_next

@@ -16,7 +16,9 @@ from ._validation import FloatArray, as_array, as_float, as_stack, as_vector, un
 
 def skew(a: ArrayLike) -> FloatArray:
     """The cross-product matrix K of a 3-vector: ``skew(a) @ v == np.cross(a, v)``."""
-    ax, ay, az = np.asarray(a, dtype=np.float64)
+    if not (type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (3,)):
+        a = as_vector("a", a, 3)
+    ax, ay, az = a
     return np.array([[0.0, -az, ay], [az, 0.0, -ax], [-ay, ax, 0.0]], dtype=np.float64)
 
 
@@ -69,6 +71,13 @@ def _check_matrix(W: ArrayLike) -> FloatArray:
     return W
 
 
+def _finite_product(out: FloatArray, what: str) -> FloatArray:
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{what} overflows: W and the vector are too large for a float "
+                         f"product")
+    return out
+
+
 def transform_point(W: ArrayLike, p: ArrayLike) -> FloatArray:
     """Apply W to a position: ``W @ [p_x, p_y, p_z, 1]`` (translation applies).
 
@@ -80,7 +89,10 @@ def transform_point(W: ArrayLike, p: ArrayLike) -> FloatArray:
     array([1., 2., 0.])
     """
     W = _check_matrix(W)
-    return W[:3, :3] @ as_vector("p", p, 3) + W[:3, 3]
+    p = as_vector("p", p, 3)
+    with np.errstate(all="ignore"):
+        out = W[:3, :3] @ p + W[:3, 3]
+    return _finite_product(out, "W @ [p, 1]")
 
 
 def transform_direction(W: ArrayLike, a: ArrayLike) -> FloatArray:
@@ -94,7 +106,10 @@ def transform_direction(W: ArrayLike, a: ArrayLike) -> FloatArray:
     array([0., 2., 0.])
     """
     W = _check_matrix(W)
-    return W[:3, :3] @ as_vector("a", a, 3)
+    a = as_vector("a", a, 3)
+    with np.errstate(all="ignore"):
+        out = W[:3, :3] @ a
+    return _finite_product(out, "W @ [a, 0]")
 
 
 # --- orientation: rotation matrices, rotation vectors, goal frames ---------------------------
@@ -102,7 +117,8 @@ def as_rotation(name: str, R: ArrayLike, atol: float = 1e-6) -> FloatArray:
     """``R`` checked to be a 3x3 rotation (RᵀR = I, det R = +1, within ``atol``), returned
     as the nearest exact rotation, or a ValueError naming ``name``."""
     M = as_array(name, R, (3, 3))
-    if not np.allclose(M.T @ M, np.eye(3), atol=atol) or np.linalg.det(M) <= 0:
+    if (not float(np.max(np.abs(M))) <= 1.0 + atol  # a rotation's entries lie in [-1, 1]
+            or not np.allclose(M.T @ M, np.eye(3), atol=atol) or np.linalg.det(M) <= 0):
         raise ValueError(f"{name} must be a rotation matrix (orthonormal, det +1), got "
                          f"{np.round(M, 6).tolist()}")
     U, _, Vt = np.linalg.svd(M)
@@ -194,10 +210,12 @@ def rotation_from_vector(v: ArrayLike) -> FloatArray:
     True
     """
     w = as_vector("v", v, 3)
-    theta = float(np.linalg.norm(w))
-    if theta < 1e-300:
+    scale = float(np.max(np.abs(w)))
+    if scale < 1e-300:
         return np.eye(3)
-    K = skew(w / theta)
+    u = w / scale  # no overflow in the norm, however long v is
+    theta = scale * float(np.linalg.norm(u))
+    K = skew(u / float(np.linalg.norm(u)))
     return np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)  # type: ignore[no-any-return]
 
 
