@@ -10,10 +10,11 @@ import nbformat
 import numpy as np
 import pytest
 
-from lecture_lib.course.grade import default_tests, identify, load_tests
-from lecture_lib.course.harness import MARKER, judge_record, run_tests
+from lecture_lib.course.grade import checks_of, identify, identity, load_tests
+from lecture_lib.course.grade.notebook import outcomes_of
+from lecture_lib.course.references import flagged_calls, suspicious_names
 from lecture_lib.grading import EXERCISES, TASKS, check, evaluate, get_task, recording
-from lecture_lib.grading.compare import as_answer
+from lecture_lib.grading.compare import Opaque, as_answer
 from lecture_lib.grading.running import CheckTimeout, time_limit
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -311,30 +312,102 @@ def test_recording_and_raising_for_nbgrader(monkeypatch):
         check("fk_2d", wrong, quiet=True)
 
 
-# --- the kernel side of the autograder ------------------------------------------------------
+# --- the grader's own parts: test plans, identity, replies, the library's answers ----------
 
 
-def test_harness_reports_checks_and_missing_functions(capsys):
-    ns = namespace_of(SOURCES / "03_arm_2d.ipynb")
-    capsys.readouterr()
-    entry = run_tests("fk_2d", load_tests("03_arm_2d", SOURCES)["fk_2d"], ns)
-    assert entry["error"] == "" and [r["hidden"] for r in entry["runs"]] == [False, True]
-    assert entry["runs"][1]["seed"] == hidden_seed("03_arm_2d", "fk_2d")
-    assert all(judge_record(run).passed for run in entry["runs"])
-    assert capsys.readouterr().out.startswith(MARKER)
-    assert "is not defined" in run_tests("fk_2d", "check('fk_2d', fk_2d)", {})["error"]
-    assert "is not a function" in run_tests("fk_2d", "", {"fk_2d": 3})["error"]
-    broken = run_tests("fk_2d", "1 / 0", ns)
-    assert "ZeroDivisionError" in broken["error"]
-
-
-def test_identify_and_default_tests():
-    assert identify("x/alice-03_arm_2d.ipynb") == "03_arm_2d"
-    assert identify("any.ipynb", {"metadata": {"lecture_lib": {"exercise": "06_beyond_inverse"}}}) \
-        == "06_beyond_inverse"
-    assert identify("notes.ipynb", {"metadata": {}}) is None
-    code = default_tests("fk_2d", 7)
-    assert 'check("fk_2d", fk_2d, hidden=True, seed=7)' in code and "BEGIN HIDDEN" in code
-    assert set(load_tests("03_arm_2d", SOURCES)) == {"fk_2d", "jacobian_2d"}
+def test_test_cells_are_check_lines_only_and_sources_must_have_hidden_tests(tmp_path):
+    codes = load_tests("03_arm_2d", SOURCES)
+    runs = checks_of("fk_2d", codes["fk_2d"])
+    assert [r.hidden for r in runs] == [False, True]
+    assert runs[1].seed == hidden_seed("03_arm_2d", "fk_2d")
+    with pytest.raises(ValueError, match="may only hold check"):
+        checks_of("fk_2d", 'check("fk_2d", fk_2d)\nimport os')
+    with pytest.raises(ValueError, match="may only hold check"):
+        checks_of("fk_2d", 'check("fk_2d", lambda p, l: p)')
+    released = tmp_path / "released"
+    released.mkdir()
+    (released / "03_arm_2d.ipynb").write_bytes((ROOT / "exercises" / "03_arm_2d.ipynb")
+                                               .read_bytes())
+    with pytest.raises(FileNotFoundError, match="no hidden tests for fk_2d, jacobian_2d"):
+        load_tests("03_arm_2d", released)
     with pytest.raises(FileNotFoundError, match="--source /nonexistent"):
         load_tests("03_arm_2d", source_dir=Path("/nonexistent"))
+
+
+def test_identity_the_instructor_wins_and_disagreeing_names_are_not_trusted():
+    meta = {"metadata": {"lecture_lib": {"exercise": "01_finite_differences"}}}
+    assert identify("x/alice-03_arm_2d.ipynb") == "03_arm_2d"
+    assert identity("any.ipynb", {"metadata": {"lecture_lib": {"exercise": "06_beyond_inverse"}}},
+                    None) == ("06_beyond_inverse", "")
+    assert identity("notes.ipynb", {"metadata": {}}, None) == (None, "")
+    exercise, note = identity("03_arm_2d.ipynb", meta, None)
+    assert exercise is None and "metadata says 01_finite_differences" in note
+    exercise, note = identity("03_arm_2d.ipynb", meta, "03_arm_2d")
+    assert exercise == "03_arm_2d" and "instructor's choice" in note
+
+
+def test_replies_are_read_defensively():
+    cases = [None] * 3
+    reply = {"outcomes": [{"kind": "value", "value": {"array": [1, 2]}},
+                          {"kind": "value", "value": {"array": [[1], [2, 3]]}},
+                          "not a dict", {"kind": "value", "value": {"array": [0.0]}}]}
+    got = outcomes_of(reply, len(cases))
+    assert len(got) == 3  # never more outcomes than cases asked for
+    assert got[0].kind == "value" and got[0].value.tolist() == [1.0, 2.0]
+    assert isinstance(got[1].value, Opaque)  # ragged lists are not numbers
+    assert got[2].kind == "error" and "malformed" in got[2].text
+    assert outcomes_of({"outcomes": "all passed"}, 3) == []
+    huge = outcomes_of({"outcomes": [{"kind": "error", "text": "x" * 10_000_000}]}, 1)
+    assert len(huge[0].text) <= 400
+
+
+def test_every_reference_the_grader_removes_exists(tmp_path):
+    """A stale list would leave a reference in place: each target must resolve."""
+    import subprocess
+    import sys
+    for exercise in EXERCISE_IDS:
+        code = (f"import lecture_lib, lecture_lib.grading\n"
+                f"from lecture_lib import analysis, chain, derivatives, descent, ik, robots\n"
+                f"from lecture_lib.course.references import remove_references\n"
+                f"print(remove_references({exercise!r}))")
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                              timeout=120, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr
+        assert int(proc.stdout) > 10
+
+
+def test_removed_references_raise_through_every_alias():
+    """An alias saved before, a bound method and the library's own callers all reach the
+    stub: the code is replaced, not the name."""
+    import subprocess
+    import sys
+    code = """
+import lecture_lib as ll
+from lecture_lib.course.references import remove_references
+arm = ll.planar_arm([1.0, 1.0])
+saved, bound = ll.Chain.jacobian, arm.jacobian
+remove_references("04_jacobian_3d")
+for f in (lambda: saved(arm, [0.1, 0.2]), lambda: bound([0.1, 0.2]),
+          lambda: arm.fk_and_jacobian([0.1, 0.2]), lambda: ll.solve_ik(arm, [1.0, 1.0]),
+          lambda: ll.transform_point(__import__("numpy").eye(4), [1, 2, 3])):
+    try:
+        f()
+    except RuntimeError as exc:
+        assert "not available while this exercise is graded" in str(exc), exc
+    else:
+        raise SystemExit("a reference still works")
+print(arm.end_effector([0.0, 0.0]))  # what the exercise needs stays
+"""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    assert proc.stdout.strip() == "[2. 0.]"
+
+
+def test_the_static_check_names_the_library_calls():
+    src = ("def jacobian_2d(phi, lengths):\n"
+           "    return getattr(ll, 'planar_arm')(lengths).jacobian(phi)\n")
+    assert flagged_calls("jacobian_2d", ["x = 1", src]) == ["jacobian", "planar_arm"]
+    legit = "def ik_step(arm, phi, goal, beta):\n    return phi + arm.jacobian(phi) @ goal\n"
+    assert flagged_calls("ik_step", [legit]) == []
+    assert suspicious_names(["import importlib\nf.__code__"]) == ["__code__", "importlib"]

@@ -68,7 +68,7 @@ def outputs(result, task):
 def test_instructor_sources_score_full_marks(graded, exercise):
     r = graded[0][f"source/{exercise}"]
     assert r["extra_data"] == {"submission": r["extra_data"]["submission"],
-                               "exercise": exercise, "status": "graded"}
+                               "exercise": exercise, "status": "graded", "not_enforced": []}
     assert r["score"] == r["max_score"] == sum(t.weight for t in EXERCISES[exercise])
     assert {t["visibility"] for t in r["tests"]} == {"visible", "after_published"}
 
@@ -141,7 +141,8 @@ def test_a_function_that_kills_the_kernel_costs_only_its_task(graded):
     assert task_score(r, "pivot_and_axis") == (1.0, 1.0)
     assert task_score(r, "jacobian_3d") == (0, 2.0)
     assert "checking `jacobian_3d` stopped the kernel" in outputs(r, "jacobian_3d")
-    assert 'Cell 8 (check("jacobian_3d", jacobian_3d)) stopped the kernel' in r["output"]
+    # while grading, the notebook's own check() cells do nothing: the grader runs the checks
+    assert "Cell 8" not in r["output"]
 
 
 def test_code_in_the_submission_cannot_change_how_it_is_judged(graded):

@@ -1,118 +1,292 @@
-"""The autograder's side inside the kernel that ran a submission, and the judging outside it.
+"""The grading kernel: one process per submission that runs its cells and answers the
+grader's calls, and nothing else.
 
-The autograder (:mod:`lecture_lib.course.grade`) executes the student's cells, then, in the
-same kernel, one cell per task that calls :func:`run_tests` with the instructor's test code
-for that task. In that code ``check(name, func, hidden=..., seed=...)`` only *calls* the
-student's function on the cases and records what it returned
-(:class:`~lecture_lib.grading.running.Outcome`); nothing is compared in the kernel.
-:func:`run_tests` prints one line, :data:`MARKER` followed by JSON, which the grader reads
-back and hands to :func:`judge_record` in its own process: there the cases are rebuilt from
-the same seed and compared with the library, so code in the submission cannot change how it
-is judged. Inside the kernel this module needs what ``check`` needs: numpy only.
+The grader (:mod:`lecture_lib.course.grade.session`) starts it in a new session as
+``python -I -c <boot>`` with two pipes, and sends one JSON line per request:
+
+1. ``setup``: the exercise, the limits, the folders to hide, the user to become. The kernel,
+   still the grader's code, imports numpy and the library, removes the library's answers
+   to this exercise (:func:`lecture_lib.course.references.remove_references`), makes
+   ``check`` a no-op,
+   enters new namespaces where Linux allows it (network; mounts, to hide the instructor
+   sources, the submissions, the installed package), drops to an unprivileged user, sets
+   its resource limits, and only then
+2. ``cell``: runs one of the student's cells (a reply says whether it raised), and
+3. ``call``: calls the student's function on the inputs the grader sends (no expected
+   value, no seed) and returns what it gave, as numbers.
+
+Every reply carries the request's random ``nonce``. Nothing here is trusted by the grader:
+student code shares this process, can write to the reply pipe and can fake any reply. What
+it cannot do is learn a hidden input before the grader sends it, or see an expected value,
+which never leaves the grader; a reply is only ever taken as the answer to the request that
+holds its nonce, and the grader judges it.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
+import ctypes
 import json
-import time
-from collections.abc import Callable
+import os
+import resource
+import signal
+import sys
+import traceback
+import warnings
 from typing import Any
 
-from ..grading import CheckResult, get_task
-from ..grading.feedback import judge, not_a_function
-from ..grading.formatting import fmt
-from ..grading.running import Outcome, run_cases
-from ..grading.tasks import case_seed, make_cases
+#: Longest text (an error message) sent back.
+MAX_TEXT = 400
+#: Most entries of one returned array sent back.
+MAX_ENTRIES = 10_000
 
-MARKER = "@@lecture_lib.grading@@"
-
-
-def _timed_out(entry: dict[str, Any]) -> bool:
-    return any(o["kind"] == "timeout" for r in entry["runs"] for o in r["outcomes"] or [])
+_PR_SET_PDEATHSIG = 1
+_CLONE_NEWNS, _CLONE_NEWNET, _CLONE_NEWUSER = 0x00020000, 0x40000000, 0x10000000
+_MS_RDONLY, _MS_NOSUID, _MS_NODEV, _MS_REC, _MS_PRIVATE = 1, 2, 4, 0x4000, 0x40000
 
 
-def _recorder(entry: dict[str, Any]) -> Callable[..., None]:
-    """A ``check`` that runs the cases and appends what the function returned to ``entry``."""
-    def collect(task_name: str, f: object, *, hidden: bool = False, seed: int | None = None,
-                quiet: bool = False) -> None:
-        task = get_task(task_name)
-        run: dict[str, Any] = {"task": task_name, "hidden": bool(hidden),
-                               "seed": case_seed(task, hidden, seed), "outcomes": None,
-                               "seconds": 0.0}
-        entry["runs"].append(run)
-        if f is None or not callable(f):
-            run["not_callable"] = fmt(f)
-            return
-        if _timed_out(entry):  # an endless loop once is enough: do not wait for it again
-            run["outcomes"] = [Outcome("timeout", text="skipped").to_json()]
-            return
-        start = time.perf_counter()
-        cases = make_cases(task, bool(hidden), run["seed"])
-        run["outcomes"] = [o.to_json() for o in run_cases(task, f, cases)]
-        run["seconds"] = round(time.perf_counter() - start, 3)
-
-    return collect
+class _Timeout(BaseException):
+    """The time of one call ran out (a BaseException, past a student's ``except Exception``)."""
 
 
-def run_tests(name: str, code: str, namespace: dict[str, Any]) -> dict[str, Any]:
-    """Run one task's test code against the student's namespace; print and return the record.
+def _libc() -> Any:
+    return ctypes.CDLL(None, use_errno=True)
 
-    Parameters
-    ----------
-    name : str
-        The task (and function) name.
-    code : str
-        The test cell's code, e.g. ``check("fk_2d", fk_2d)`` plus hidden checks.
-    namespace : dict
-        The student's ``globals()``.
 
-    Returns
-    -------
-    dict
-        ``{"task", "error", "runs": [{"task", "hidden", "seed", "outcomes", ...}, ...]}``.
+def _die_with_parent() -> None:
+    if sys.platform.startswith("linux"):
+        _libc().prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
 
-    Examples
-    --------
-    >>> out = run_tests("fk_2d", 'check("fk_2d", fk_2d)', {})  # doctest: +ELLIPSIS
-    @@lecture_lib.grading@@{"task": "fk_2d", "error": "`fk_2d` is not defined...
-    >>> out["runs"]
-    []
-    """
-    get_task(name)
-    entry: dict[str, Any] = {"task": name, "error": "", "runs": []}
-    func = namespace.get(name)
-    if func is None and name not in namespace:
-        entry["error"] = (f"`{name}` is not defined: the cell that defines it was deleted or "
-                          f"renamed, or it failed before the `def` ran.")
-    elif not callable(func):
-        entry["error"] = f"`{name}` is not a function (it is {type(func).__name__})."
-    else:
-        ns = dict(namespace)
-        ns["check"] = _recorder(entry)
-        with contextlib.redirect_stdout(io.StringIO()):
+
+def _cut(text: object) -> str:
+    text = str(text)
+    return text if len(text) <= MAX_TEXT else text[: MAX_TEXT - 3] + "..."
+
+
+def _namespaces(as_root: bool) -> list[str]:
+    """Enter new network and mount namespaces; what could not be isolated."""
+    if not sys.platform.startswith("linux"):
+        return ["network", "mounts"]
+    libc = _libc()
+    if as_root:
+        if libc.unshare(_CLONE_NEWNET | _CLONE_NEWNS) == 0:
+            return []
+        return ["network", "mounts"]
+    uid, gid = os.getuid(), os.getgid()  # an unprivileged user namespace, where allowed
+    if libc.unshare(_CLONE_NEWUSER | _CLONE_NEWNET | _CLONE_NEWNS) != 0:
+        return ["network", "mounts"]
+    try:
+        for name, text in (("setgroups", "deny"), ("uid_map", f"{uid} {uid} 1"),
+                           ("gid_map", f"{gid} {gid} 1")):
+            with open(f"/proc/self/{name}", "w") as fh:
+                fh.write(text)
+    except OSError:
+        return ["mounts"]
+    return []
+
+
+def _hide(paths: list[str]) -> list[str]:
+    """Mount an empty read-only tmpfs over each folder (this mount namespace only)."""
+    libc, failed = _libc(), []
+    libc.mount(None, b"/", None, _MS_REC | _MS_PRIVATE, None)
+    for path in paths:
+        if os.path.isdir(path) and libc.mount(
+                b"tmpfs", path.encode(), b"tmpfs", _MS_RDONLY | _MS_NOSUID | _MS_NODEV,
+                b"size=4k,mode=000") != 0:
+            failed.append(path)
+    return failed
+
+
+def _limits(setup: dict[str, Any]) -> None:
+    mb = 1024 * 1024
+    for which, value in ((resource.RLIMIT_AS, setup["memory_mb"] * mb),
+                         (resource.RLIMIT_FSIZE, setup["file_mb"] * mb),
+                         (resource.RLIMIT_CPU, setup["cpu_seconds"]),
+                         (resource.RLIMIT_CORE, 0), (resource.RLIMIT_NOFILE, 256),
+                         (resource.RLIMIT_NPROC, setup["processes"])):
+        if value is None:
+            continue
+        _, hard = resource.getrlimit(which)
+        value = value if hard == resource.RLIM_INFINITY else min(value, hard)
+        resource.setrlimit(which, (value, value))
+
+
+def _drop(uid: int, gid: int) -> None:
+    os.setgroups([])
+    os.setgid(gid)
+    os.setuid(uid)
+    _die_with_parent()  # the kernel clears the parent-death signal when credentials change
+
+
+def _import_everything(exercise: str) -> dict[str, Any]:
+    """The library and what a notebook imports, loaded while the files are still visible."""
+    import numpy as np
+
+    import lecture_lib
+    import lecture_lib.grading
+    from lecture_lib import analysis, chain, derivatives, descent, ik, robots, transforms  # noqa
+
+    from . import references
+
+    for name in ("lecture_lib.plotting", "lecture_lib.widgets"):
+        try:  # optional: a submission may draw; if they are missing, only its cell fails
+            __import__(name)
+        except Exception:
+            pass
+    references.remove_references(exercise)
+
+    def check(name: object, func: object = None, **_: object) -> None:
+        """While grading, the grader runs the checks itself: this one does nothing."""
+        print(f"(check({name!r}) is run by the grader)")
+
+    lecture_lib.grading.check = check
+    sys.modules["lecture_lib.grading.checking"].check = check  # type: ignore[attr-defined]
+    import linecache
+    linecache.clearcache()
+    return {"np": np}
+
+
+def _decode(data: Any, np: Any) -> Any:
+    """An input as the grader sent it: JSON, ``{"array"}``, ``{"named"}`` or ``{"object"}``."""
+    if isinstance(data, dict):
+        if "array" in data:
+            return np.array(data["array"], dtype=data.get("dtype", "float64"))
+        if "named" in data:
+            namespace = {"np": np, "sin": np.sin, "cos": np.cos, "exp": np.exp,
+                         "__builtins__": {}}
+            return eval("lambda x: " + data["named"], namespace)
+        if "object" in data:
+            import base64
+            import pickle
+            return pickle.loads(base64.b64decode(data["object"]))
+        if "tuple" in data:
+            return tuple(_decode(v, np) for v in data["tuple"])
+    if isinstance(data, list):
+        return [_decode(v, np) for v in data]
+    return data
+
+
+def _encode(value: object, np: Any) -> dict[str, Any]:
+    if value is None:
+        return {"none": True}
+    if isinstance(value, (str, bytes, dict, set)) or callable(value):
+        return {"other": _cut(f"returned a {type(value).__name__}, expected numbers")}
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            arr = np.array(value, dtype=float)
+    except Exception:
+        return {"other": "returned something that is not an array of numbers"}
+    if arr.size > MAX_ENTRIES:
+        return {"other": f"returned an array of shape {arr.shape}, far too big"}
+    return {"array": arr.tolist(), "shape": list(arr.shape)}
+
+
+def _student_line(exc: BaseException) -> str:
+    frames = [f for f in traceback.extract_tb(exc.__traceback__)
+              if f.filename.startswith("<cell")]
+    if not frames:
+        return ""
+    f = frames[-1]
+    return f" (in {f.name}, line {f.lineno})"
+
+
+def _copy(value: Any) -> Any:
+    if hasattr(value, "copy") and type(value).__module__ == "numpy":
+        return value.copy()
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value
+
+
+def _on_alarm(signum: int, frame: Any) -> None:
+    raise _Timeout()
+
+
+def _call(namespace: dict[str, Any], request: dict[str, Any], np: Any) -> list[dict[str, Any]]:
+    """Call the student's function on every input list; what each call did."""
+    func = namespace.get(request["task"])
+    outcomes: list[dict[str, Any]] = []
+    signal.signal(signal.SIGALRM, _on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, float(request["seconds"]))
+    try:
+        for inputs in request["inputs"]:
+            args = [_copy(_decode(v, np)) for v in inputs]
             try:
-                exec(compile(code, f"<tests of {name}>", "exec"), ns)
-            except BaseException as exc:  # an interrupt, or a bug in the test code
-                entry["error"] = f"the tests of `{name}` stopped: {type(exc).__name__}: {exc}"
-    print(MARKER + json.dumps(entry))
-    return entry
+                with warnings.catch_warnings(), np.errstate(all="ignore"):
+                    warnings.simplefilter("ignore")
+                    value = func(*args)  # type: ignore[misc]
+            except NotImplementedError:
+                outcomes.append({"kind": "not_implemented"})
+                break
+            except (Exception, SystemExit) as exc:
+                outcomes.append({"kind": "error", "text": _cut(
+                    f"raised {type(exc).__name__}: {exc}{_student_line(exc)}")})
+                continue
+            outcomes.append({"kind": "value", "value": _encode(value, np)})
+    except _Timeout:
+        outcomes.append({"kind": "timeout"})
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    return outcomes
 
 
-def judge_record(run: dict[str, Any]) -> CheckResult:
-    """Judge one recorded check outside the kernel: rebuild its cases, compare, give feedback.
+def _run_cell(namespace: dict[str, Any], source: str, number: int) -> dict[str, Any]:
+    try:
+        try:
+            from IPython.core.inputtransformer2 import TransformerManager
+            source = TransformerManager().transform_cell(source)  # type: ignore[no-untyped-call]
+        except Exception:
+            pass
+        exec(compile(source, f"<cell {number}>", "exec"), namespace)
+    except KeyboardInterrupt:
+        return {"ok": False, "ename": "KeyboardInterrupt", "evalue": ""}
+    except BaseException as exc:
+        evalue = exc.msg if isinstance(exc, SyntaxError) and exc.msg else str(exc)
+        if isinstance(exc, SyntaxError) and exc.lineno:
+            evalue += f" (line {exc.lineno})"
+        return {"ok": False, "ename": type(exc).__name__, "evalue": _cut(evalue)}
+    return {"ok": True}
 
-    Examples
-    --------
-    >>> run = {"task": "fk_2d", "hidden": False, "seed": 3, "seconds": 0.0,
-    ...        "outcomes": [{"kind": "not_implemented", "text": ""}]}
-    >>> judge_record(run).message.split(".")[0]
-    '✗ fk_2d: not written yet'
-    """
-    task = get_task(run["task"])
-    if run.get("outcomes") is None:
-        return not_a_function(task, run.get("not_callable", "None"), run["hidden"])
-    cases = make_cases(task, run["hidden"], run["seed"])
-    outcomes = [Outcome.from_json(o) for o in run["outcomes"]]
-    return judge(task, cases, outcomes, hidden=run["hidden"], seconds=run.get("seconds", 0.0))
+
+def main(read_fd: int, write_fd: int) -> None:
+    """Serve the grader's requests on the two pipes until it closes them."""
+    _die_with_parent()
+    inbox = os.fdopen(read_fd, "r", encoding="utf-8")
+    outbox = os.fdopen(write_fd, "w", encoding="utf-8")
+
+    def reply(nonce: str, **data: Any) -> None:
+        outbox.write(json.dumps({"nonce": nonce, **data}) + "\n")
+        outbox.flush()
+
+    setup = json.loads(inbox.readline())
+    as_root = os.geteuid() == 0
+    missing = _namespaces(as_root)
+    tools = _import_everything(setup["exercise"])
+    np = tools["np"]
+    if "mounts" not in missing:
+        missing += [f"hide {p}" for p in _hide(setup["hide"])]
+    os.makedirs(setup["home"], exist_ok=True)
+    if as_root and setup.get("uid") is not None:
+        os.chown(setup["workdir"], setup["uid"], setup["gid"])
+        os.chown(setup["home"], setup["uid"], setup["gid"])
+        _drop(setup["uid"], setup["gid"])
+    os.chdir(setup["workdir"])
+    os.environ.update({"HOME": setup["home"], "TMPDIR": setup["workdir"],
+                       "MPLCONFIGDIR": setup["home"]})
+    _limits(setup)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    reply(setup["nonce"], ready=True, missing=missing, uid=os.getuid())
+
+    namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": __builtins__}
+    for line in inbox:
+        request = json.loads(line)
+        if request["kind"] == "cell":
+            reply(request["nonce"], **_run_cell(namespace, request["source"],
+                                                request["number"]))
+        elif request["kind"] == "call":
+            if request["task"] not in namespace:
+                reply(request["nonce"], undefined=True)
+            elif not callable(namespace[request["task"]]):
+                reply(request["nonce"], not_callable=type(namespace[request["task"]]).__name__)
+            else:
+                reply(request["nonce"], outcomes=_call(namespace, request, np))

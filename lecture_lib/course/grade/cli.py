@@ -1,12 +1,12 @@
 """``ik-grade`` (``python -m lecture_lib.grade``): grade many submissions, each in its own
-worker process, and write the reports."""
+isolated kernel, and write the reports once every kernel is dead."""
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -17,9 +17,10 @@ from pathlib import Path
 
 from ...grading import EXERCISES
 from ..folders import course_folder
-from .notebook import grade_notebook
+from .notebook import Context, describe_platform, grade_notebook
 from .report import Result, rejected, summary, write_csv
-from .sources import identify
+from .session import Library, become_subreaper, sweep_all
+from .sources import load_tests
 
 DEFAULT_SOURCE = "exercises/source"
 
@@ -62,51 +63,65 @@ def collect(paths: Iterable[Path | str]) -> list[Path]:
     return found
 
 
-def _worker_command(path: Path, out: Path, options: Options) -> list[str]:
-    cmd = [sys.executable, "-m", "lecture_lib.course.grade", "--worker", str(out),
-           str(path.resolve()), "--cell-timeout", str(options.cell_timeout),
-           "--source", str(options.source.resolve())]
-    if options.exercise:
-        cmd += ["--exercise", options.exercise]
-    return cmd
+def _hidden_folders(library: Library, source: Path, paths: Sequence[Path],
+                   outputs: Sequence[Path | None]) -> list[str]:
+    """What a kernel must not see: the package, the sources, the submissions, the outputs.
+
+    A folder that holds the Python running the grader is left visible (the kernel needs it);
+    the file permissions still keep the kernel's uid out of what it may not write.
+    """
+    python = {Path(sys.prefix).resolve(), Path(sys.executable).resolve().parent}
+    folders = {Path(p).resolve() for p in library.hidden_folders()}
+    folders.add(source.resolve())
+    folders |= {p.resolve().parent for p in paths}
+    folders |= {Path(o).resolve().parent for o in outputs if o is not None}
+    return sorted(str(f) for f in folders
+                  if f != Path("/") and not any(f == q or f in q.parents for q in python))
 
 
-def grade_in_worker(path: Path, options: Options) -> Result:
-    """Grade one submission in its own Python process, with a hard time limit."""
-    start = time.perf_counter()
-
-    def failed(reason: str) -> Result:
-        return rejected(path, options.exercise or identify(path), reason, options.source,
-                        time.perf_counter() - start)
-
-    with tempfile.TemporaryDirectory(prefix="lecture_lib_worker_") as tmp:
-        out = Path(tmp) / "result.json"
-        try:
-            proc = subprocess.run(_worker_command(path, out, options), capture_output=True,
-                                  text=True, timeout=options.submission_timeout, cwd=tmp)
-        except subprocess.TimeoutExpired:
-            return failed(f"Grading was stopped after {options.submission_timeout:g} s.")
-        if out.exists():
-            graded: Result = json.loads(out.read_text(encoding="utf-8"))
-            graded["extra_data"]["submission"] = str(path)
-            return graded
-        tail = (proc.stderr or "").strip().splitlines()[-3:]
-        return failed("The grader failed on this submission: " + " | ".join(tail))
+def preload() -> None:
+    """Import now what grading will use later, so an edited file on disk cannot change it."""
+    import nbformat
+    nbformat.validate(nbformat.v4.new_notebook())
+    nbformat.reads(nbformat.writes(nbformat.v4.new_notebook()), as_version=4)
 
 
 def grade_all(paths: Iterable[Path | str], options: Options, jobs: int | None = None,
-              progress: Callable[[Result], None] | None = None) -> list[Result]:
-    """Grade every submission (in parallel worker processes); results in input order."""
+              progress: Callable[[Result], None] | None = None,
+              outputs: Sequence[Path | None] = ()) -> list[Result]:
+    """Grade every submission (``jobs`` at once, each in its own kernel); results in input
+    order, returned only once every process a submission started is dead."""
     jobs = jobs or max(1, min(2, os.cpu_count() or 1))
+    found = collect(paths)
+    preload()
+    become_subreaper()
+    library = Library()
+    exercises = [options.exercise] if options.exercise else list(EXERCISES)
+    codes = {e: load_tests(e, options.source) for e in exercises}
+    with tempfile.TemporaryDirectory(prefix="ik-grade-") as tmp:
+        os.chmod(tmp, 0o711)
+        ctx = Context(codes, library, Path(tmp),
+                      _hidden_folders(library, options.source, found, outputs),
+                      options.cell_timeout, options.submission_timeout)
 
-    def one(path: Path) -> Result:
-        graded = grade_in_worker(path, options)
-        if progress:
-            progress(graded)
-        return graded
+        def one(path: Path) -> Result:
+            start = time.perf_counter()
+            try:
+                graded = grade_notebook(path, ctx, options.exercise)
+            except Exception as exc:
+                graded = rejected(path, options.exercise, f"The grader failed on this "
+                                  f"submission: {type(exc).__name__}: {str(exc)[:200]}",
+                                  codes, time.perf_counter() - start)
+            if progress:
+                progress(graded)
+            return graded
 
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        return list(pool.map(one, collect(paths)))
+        try:
+            with ThreadPoolExecutor(max_workers=jobs) as pool:
+                results = list(pool.map(one, found))
+        finally:
+            sweep_all()
+    return results
 
 
 def parser() -> argparse.ArgumentParser:
@@ -130,8 +145,14 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=None,
                    help="submissions graded at once (default: 2, or 1 on one core)")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
-    p.add_argument("--worker", type=Path, help=argparse.SUPPRESS)
     return p
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file next to ``path``, then rename it over ``path``."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
 
 
 def _report(results: Sequence[Result], seconds: float, json_path: Path | None,
@@ -144,10 +165,11 @@ def _report(results: Sequence[Result], seconds: float, json_path: Path | None,
               f"mean score {total / len(results):.2f}")
     if json_path:
         payload = results[0] if len(results) == 1 else {"submissions": list(results)}
-        json_path.write_text(json.dumps(payload, indent=2, ensure_ascii=False) + "\n",
-                             encoding="utf-8")
+        write_atomically(json_path, json.dumps(payload, indent=2, ensure_ascii=False) + "\n")
     if csv_path:
-        write_csv(results, csv_path)
+        buffer = io.StringIO()
+        write_csv(results, buffer)
+        write_atomically(csv_path, buffer.getvalue())
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -155,23 +177,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         source = source_folder(args.source, [args.exercise] if args.exercise else EXERCISES)
-    except FileNotFoundError as exc:
+        for exercise in [args.exercise] if args.exercise else EXERCISES:
+            load_tests(exercise, source)
+    except (FileNotFoundError, ValueError) as exc:
         print(f"ik-grade: {exc}", file=sys.stderr)
         return 2
-    if args.worker:  # inside one worker process: one submission, result to a file
-        # jsonschema imports this optional IRI parser if present, which costs ~1 s per
-        # worker; nbformat's schema never uses it, so the worker goes without.
-        sys.modules.setdefault("rfc3987_syntax", None)  # type: ignore[arg-type]
-        graded = grade_notebook(args.submissions[0], source, args.cell_timeout, args.exercise)
-        args.worker.write_text(json.dumps(graded), encoding="utf-8")
-        return 0
-
     paths = collect(args.submissions)
     if not paths:
         print("ik-grade: no notebooks found in " + " ".join(args.submissions), file=sys.stderr)
         return 2
+    print(f"ik-grade: isolation: {describe_platform()}", file=sys.stderr)
     start = time.perf_counter()
     options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise)
-    results = grade_all(paths, options, jobs=args.jobs)
+    results = grade_all(paths, options, jobs=args.jobs, outputs=(args.json, args.csv))
+    not_enforced = sorted({m for r in results for m in r["extra_data"].get("not_enforced", [])})
+    if not_enforced:
+        print(f"ik-grade: not enforced here: {', '.join(not_enforced)}", file=sys.stderr)
     _report(results, time.perf_counter() - start, args.json, args.csv, args.quiet)
     return 0

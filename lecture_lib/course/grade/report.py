@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from ...grading import EXERCISES, Task
-from .sources import load_tests
 
 #: One submission's result, or one of its ``tests[]``, in Gradescope's format.
 Result = dict[str, Any]
@@ -76,12 +76,12 @@ def result(path: Path | str, exercise: str | None, tests: list[Result], output: 
     }
 
 
-def rejected(path: Path | str, exercise: str | None, reason: str, source_dir: Path | str,
-             seconds: float = 0.0) -> Result:
+def rejected(path: Path | str, exercise: str | None, reason: str,
+             codes_by_exercise: Mapping[str, Mapping[str, str]], seconds: float = 0.0) -> Result:
     """A result with 0 points on every task and ``reason`` as the message."""
     tests = []
-    if exercise is not None and exercise in EXERCISES:
-        codes = load_tests(exercise, source_dir)
+    if exercise is not None and exercise in codes_by_exercise:
+        codes = codes_by_exercise[exercise]
         notes = {t.name: reason for t in EXERCISES[exercise]}
         tests = score_entries(exercise, codes, {}, notes)
     return result(path, exercise, tests, reason, "rejected", seconds)
@@ -117,13 +117,15 @@ def summary(result: Result, width: int = 100) -> str:
     return "\n".join(lines)
 
 
-def write_csv(results: Iterable[Result], path: Path | str) -> None:
-    """One row per submission: file, exercise, status, score, max_score, then one per task."""
+def write_csv(results: Iterable[Result], path: Path | str | IO[str]) -> None:
+    """One row per submission: file, exercise, status, score, max_score, then one per task
+    (to a file name, or to an open text stream)."""
     results = list(results)
     columns: list[str] = []
     for r in results:
         columns += [name for name in by_task(r) if name not in columns]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    with (contextlib.nullcontext(path) if not isinstance(path, (str, Path))
+          else open(path, "w", newline="", encoding="utf-8")) as fh:
         writer = csv.writer(fh)
         writer.writerow(["submission", "exercise", "status", "score", "max_score", *columns,
                          "seconds"])
