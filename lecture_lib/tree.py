@@ -248,7 +248,15 @@ class Tree:
 
     # --- forward kinematics ----------------------------------------------------------------
     def _pass(self, phi: FloatArray) -> Kinematics:
-        """One pose (M,) or a batch (B, M); W_i = W_parent(i) L_i joint by joint::
+        """One pose (M,), or a batch (B, M); one pose is a batch of one, so that both give
+        the same numbers to the last bit."""
+        if phi.ndim == 1:
+            k = self._pass_batch(phi[None])
+            return Kinematics(k.pivots[0], k.axes[0], k.e[0], k.rotation[0])
+        return self._pass_batch(phi)
+
+    def _pass_batch(self, phi: FloatArray) -> Kinematics:
+        """A batch (B, M); W_i = W_parent(i) L_i joint by joint::
 
             r'_i = R_p r_i + t_p,   a'_i = R_p a_i          (p = parents[i]; the base: I, 0)
             hinge:  R_i = R_p (I + sin(phi_i) K_i + (1 - cos(phi_i)) K_i^2),  t_i = r'_i

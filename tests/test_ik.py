@@ -69,8 +69,9 @@ def test_history_is_consistent(method):
     np.testing.assert_allclose(r.e, arm.end_effector(r.phi))
 
 
-AGREE_CASES = [(name, method) for name in CHAINS for method in ll.ik.METHODS
-               if method != "inverse" or name == "planar-2"]
+AGREE_CASES = [(name, method) for name in CHAINS for method in ll.ik.ALL_METHODS
+               if (method != "inverse" or name == "planar-2")
+               and (method != "fabrik" or name.startswith("planar"))]
 
 
 @pytest.mark.parametrize(("name", "method"), AGREE_CASES)

@@ -58,7 +58,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
         else:
             de = clamp_step(s.beta * r, s.max_step)
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
-                                      s.joint_scale, s.null_motion(phi))
+                                      s.joint_scale, s.null_motion(phi, de))
             phi = np.clip(phi + dphi, chain.lower, chain.upper)
         r, J = g.residual(chain, phi)
         error, angle = g.errors(r)

@@ -10,6 +10,12 @@ I − J⁺J projects any joint motion z onto them. Adding the projected z to the
 reaches for g as before and, with the joints left over, descends a secondary objective
 H(Φ) (k is the ``gain``). With damped least squares, J_λ⁺ = Jᵀ(J Jᵀ + λ² I)⁻¹ takes J⁺'s
 place in both terms.
+
+The projected motion leaves e alone only to first order: a joint motion of size |z| moves e
+by about L|z|² (L the chain's length), so a z of fixed size would hold e that far from g for
+ever. Each step's z is therefore shortened to at most ‖Δe‖/L: the second task moves the
+joints no more than the first task's own step does, fades as e reaches g, and the primary
+task converges as it does without it.
 """
 
 from __future__ import annotations
@@ -103,15 +109,23 @@ class Secondary:
     gradient: Gradient
     gain: float
     dof: int
+    length: float = 1.0  # L, the chain's length: |z| <= |Δe| / L
     vectorized: bool = False  # the gradient takes a batch (B, M) as well
 
-    def z(self, phi: FloatArray) -> FloatArray:
-        """z = −k ∇H(Φ) for one pose (M,) or each pose of a batch (B, M)."""
+    def z(self, phi: FloatArray, de: FloatArray) -> FloatArray:
+        """z = −k ∇H(Φ), shortened to at most ‖Δe‖/L, for one pose (M,) with Δe (N,) or
+        each pose of a batch (B, M) with (B, N)."""
         if self.vectorized:
-            return -self.gain * self.gradient(phi)
-        if phi.ndim == 1:
-            return -self.gain * self._checked(phi)
-        return -self.gain * np.array([self._checked(p) for p in phi]).reshape(phi.shape)
+            grad = self.gradient(phi)
+        elif phi.ndim == 1:
+            grad = self._checked(phi)
+        else:
+            grad = np.array([self._checked(p) for p in phi]).reshape(phi.shape)
+        z = -self.gain * grad
+        size = np.sqrt(np.sum(z * z, axis=-1))
+        cap = np.sqrt(np.sum(de * de, axis=-1)) / self.length
+        shrink = np.where(size > cap, cap / np.maximum(size, 1e-300), 1.0)
+        return cast(FloatArray, z * np.asarray(shrink)[..., None])
 
     def _checked(self, phi: FloatArray) -> FloatArray:
         value = self.gradient(phi.copy())
@@ -122,10 +136,10 @@ class Secondary:
                              f"({self.dof},), for every pose; {err}") from None
 
 
-def check_secondary(chain: Skeleton, secondary: object, gain: object,
-                    method: str) -> Secondary | None:
+def check_secondary(chain: Skeleton, secondary: object, gain: object, method: str,
+                    length: float = 1.0) -> Secondary | None:
     """``secondary`` ("center", a callable ∇H(Φ) or None) and ``gain`` checked, naming the
-    argument that is wrong."""
+    argument that is wrong; ``length`` is the chain's L."""
     k = as_float("gain", gain, positive=True)
     if secondary is None:
         return None
@@ -140,10 +154,10 @@ def check_secondary(chain: Skeleton, secondary: object, gain: object,
         if not np.any(np.isfinite(chain.lower) & np.isfinite(chain.upper)):
             raise ValueError("secondary='center' keeps joints near the middle of their limits, "
                              "but no joint of this chain has both limits")
-        return Secondary(center_gradient(chain.lower, chain.upper), k, chain.dof,
+        return Secondary(center_gradient(chain.lower, chain.upper), k, chain.dof, length,
                          vectorized=True)
     if not callable(secondary):
         raise TypeError(f"secondary must be None, 'center' or a callable returning ∇H(Φ), "
                         f"got {secondary!r}")
-    return Secondary(cast(Gradient, secondary), k, chain.dof)
+    return Secondary(cast(Gradient, secondary), k, chain.dof, length)
 

@@ -66,9 +66,10 @@ class Settings:
             return partial(step_sdls, blocks=self.blocks)
         return STEPS[self.method]
 
-    def null_motion(self, phi: FloatArray) -> FloatArray | None:
-        """z = −k ∇H(Φ), the secondary task's joint motion, or None without one."""
-        return None if self.secondary is None else self.secondary.z(phi)
+    def null_motion(self, phi: FloatArray, de: FloatArray) -> FloatArray | None:
+        """z = −k ∇H(Φ) (at most ‖Δe‖/L long), the secondary task's joint motion, or None
+        without one."""
+        return None if self.secondary is None else self.secondary.z(phi, de)
 
     def damping_for(self, de: FloatArray) -> FloatArray | float:
         """λ: fixed when ``damping`` was given, else adaptive (see :func:`adaptive_damping`)."""
@@ -130,7 +131,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         seed=check_count("seed", seed, minimum=0),
         joint_scale=joint_scale,
         blocks=blocks,
-        secondary=check_secondary(chain, secondary, gain, method),
+        secondary=check_secondary(chain, secondary, gain, method, scale),
     )
 
 

@@ -55,7 +55,7 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
             phi = fabrik_pass(chain, phi, goal.position, s.beta)
         else:
             de = clamp_step(s.beta * r, s.max_step)      # Δe = β (g − e), clamped
-            z = s.null_motion(phi)                        # a second task's z = −k ∇H, or None
+            z = s.null_motion(phi, de)                        # a second task's z = −k ∇H, or None
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
                                       s.joint_scale, z)  # ΔΦ = J⁻¹ Δe (+ (I − J⁺J) z)
             phi = np.clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits

@@ -21,6 +21,9 @@ from .skeleton import Skeleton
 SINGULAR_COND = 1e10
 TINY = 1e-300
 
+#: A joint this close to a limit (radians, or the chain's length unit for a slider) is at it.
+AT_LIMIT = 1e-12
+
 StepRule: TypeAlias = Callable[[FloatArray, FloatArray, "FloatArray | float"], FloatArray]
 
 
@@ -130,8 +133,11 @@ def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray:
 
 def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
                   upper: FloatArray) -> NDArray[np.bool_]:
-    """Joints at a limit that ΔΦ pushes further out: (M,) or (B, M) booleans."""
-    return ((phi <= lower) & (dphi < 0)) | ((phi >= upper) & (dphi > 0))
+    """Joints at a limit (within :data:`AT_LIMIT`) that ΔΦ pushes further out: (M,) or (B, M)
+    booleans. The margin keeps a joint that round-off left a hair inside its limit from
+    counting as free, so one goal and a batch make the same decision."""
+    return (((phi <= lower + AT_LIMIT) & (dphi < 0))
+            | ((phi >= upper - AT_LIMIT) & (dphi > 0)))
 
 
 def null_step(step: StepRule, J: FloatArray, z: FloatArray,
