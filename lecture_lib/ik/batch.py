@@ -147,6 +147,7 @@ def solve_ik_batch(chain: Skeleton, goals: ArrayLike, phi0: ArrayLike | None = N
     g = as_goal(chain, goals, s.weight, batch=True, weights=weights)
     B = g.position.shape[0]
     if B == 0:
-        raise ValueError(f"goals must hold at least one goal, shape (B, {chain.e_size}) "
-                         f"or (B, 4, 4)")
+        shape = (f"(B, {chain.tip_count}, 3)" if isinstance(chain, Tree)
+                 else f"(B, {chain.e_size}) or (B, 4, 4)")
+        raise ValueError(f"goals must hold at least one goal, shape {shape}")
     return with_restarts_batch(chain, g, start_poses(chain, phi0, B), s)

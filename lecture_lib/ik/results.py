@@ -39,8 +39,9 @@ class IKResult:
     errors : ndarray, shape (iterations + 1,)
         ``errors[k] = ||goal - e(phis[k])||``.
     e : ndarray, shape (N,)
-        The end effector at ``phi``.
+        The end effector at ``phi`` (for a tree, its K end effectors, (K, 3)).
     goal : ndarray, shape (N,)
+        As given: a position, a 4x4 frame, or a tree's K positions (K, 3).
     method : str
     restarts : int
         How many random restarts were used (``restarts=`` option); each restart's jump to
@@ -103,8 +104,8 @@ class IKBatchResult(Sequence[IKResult]):
     """Results of :func:`solve_ik_batch`: a sequence of :class:`IKResult`, one per goal.
 
     The per-goal fields are also arrays over the batch: ``phi`` (B, M), ``e`` (B, N),
-    ``goals`` (B, N), and ``error``, ``iterations``, ``converged``, ``status`` and
-    ``restarts``, each (B,).
+    ``goals`` (B, N) (for a tree both (B, K, 3)), and ``error``, ``iterations``,
+    ``converged``, ``status`` and ``restarts``, each (B,).
     """
 
     def __init__(self, *, phi: FloatArray, status: NDArray[np.int_], iterations: NDArray[np.int_],

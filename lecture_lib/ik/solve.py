@@ -197,6 +197,29 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
     >>> r = solve_ik(ur5(), goal_frame([0.4, 0.2, 0.3], rpy=[np.pi, 0.0, 0.0]))
     >>> r.status, r.error < 1e-6, r.angle_error < 1e-6
     ('converged', True, True)
+
+    Two end effectors on one skeleton (Buss's Y-shaped tree), a goal for each:
+
+    >>> from lecture_lib.robots import y_tree
+    >>> tree = y_tree()
+    >>> goals = tree.end_effectors([0.3, -0.2, 0.4, 0.5, -0.3, 0.2, 0.1])   # (2, 3)
+    >>> r = solve_ik(tree, goals)
+    >>> r.status, r.e.shape, bool(np.allclose(tree.end_effectors(r.phi), goals, atol=1e-6))
+    ('converged', (2, 3), True)
+
+    A second task in the null space: the same hand position, the joints nearer the middle
+    of their limits:
+
+    >>> from lecture_lib.ik.nullspace import center_objective
+    >>> arm = planar_arm([0.25] * 4, limits=(-2.0, 2.0))
+    >>> start = [1.5, 1.5, -1.5, 1.5]
+    >>> plain = solve_ik(arm, [0.4, 0.5], phi0=start, method="pinv", restarts=0)
+    >>> second = solve_ik(arm, [0.4, 0.5], phi0=start, method="pinv", restarts=0,
+    ...                   secondary="center")
+    >>> plain.status, second.status
+    ('converged', 'converged')
+    >>> bool(center_objective(arm, second.phi) < center_objective(arm, plain.phi))
+    True
     """
     pose = np.ndim(goal) == 2 and not isinstance(chain, Tree)
     s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
