@@ -43,7 +43,7 @@ def graded(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("grade")
     payload, out_csv, stdout, seconds = run_grader(
         tmp, ROOT / "exercises" / "source", *sorted((ROOT / "exercises").glob("*.ipynb")),
-        FIXTURES)
+        *sorted(FIXTURES.glob("*.ipynb")))  # the hostile ones only ever run on copies
     by_name = {}
     for r in payload["submissions"]:
         path = Path(r["extra_data"]["submission"])

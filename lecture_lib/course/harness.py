@@ -4,12 +4,13 @@ grader's calls, and nothing else.
 The grader (:mod:`lecture_lib.course.grade.session`) starts it in a new session as
 ``python -I -c <boot>`` with two pipes, and sends one JSON line per request:
 
-1. ``setup``: the exercise, the limits, the folders to hide, the user to become. The kernel,
+1. ``setup``: the exercise, the limits, its folder, the user to become. The kernel,
    still the grader's code, imports numpy and the library, removes the library's answers
    to this exercise (:func:`lecture_lib.course.references.remove_references`), makes
    ``check`` a no-op,
-   enters new namespaces where Linux allows it (network; mounts, to hide the instructor
-   sources, the submissions, the installed package), drops to an unprivileged user, sets
+   enters new namespaces where Linux allows it (network; mounts, for a root that holds only
+   the system, the interpreter and its own folder: :func:`_jail`), drops to an
+   unprivileged user, sets
    its resource limits, and only then
 2. ``cell``: runs one of the student's cells (a reply says whether it raised), and
 3. ``call``: calls the student's function on the inputs the grader sends (no expected
@@ -41,7 +42,8 @@ MAX_ENTRIES = 10_000
 
 _PR_SET_PDEATHSIG = 1
 _CLONE_NEWNS, _CLONE_NEWNET, _CLONE_NEWUSER = 0x00020000, 0x40000000, 0x10000000
-_MS_RDONLY, _MS_NOSUID, _MS_NODEV, _MS_REC, _MS_PRIVATE = 1, 2, 4, 0x4000, 0x40000
+_MS_RDONLY, _MS_NOSUID, _MS_NODEV, _MS_REMOUNT = 1, 2, 4, 32
+_MS_BIND, _MS_REC, _MS_PRIVATE = 0x1000, 0x4000, 0x40000
 
 
 class _Timeout(BaseException):
@@ -84,16 +86,53 @@ def _namespaces(as_root: bool) -> list[str]:
     return []
 
 
-def _hide(paths: list[str]) -> list[str]:
-    """Mount an empty read-only tmpfs over each folder (this mount namespace only)."""
-    libc, failed = _libc(), []
-    libc.mount(None, b"/", None, _MS_REC | _MS_PRIVATE, None)
-    for path in paths:
-        if os.path.isdir(path) and libc.mount(
-                b"tmpfs", path.encode(), b"tmpfs", _MS_RDONLY | _MS_NOSUID | _MS_NODEV,
-                b"size=4k,mode=000") != 0:
-            failed.append(path)
-    return failed
+#: What a jailed kernel sees of the machine (read-only): the system, never a home or /tmp.
+SYSTEM = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32", "/etc")
+
+
+def _bind(libc: Any, source: str, target: str, writable: bool) -> bool:
+    if os.path.isdir(source):
+        os.makedirs(target, exist_ok=True)
+    else:
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        open(target, "a").close()
+    if libc.mount(source.encode(), target.encode(), None, _MS_BIND | _MS_REC, None) != 0:
+        return False
+    flags = _MS_BIND | _MS_REMOUNT | _MS_NOSUID | (0 if writable else _MS_RDONLY)
+    return bool(libc.mount(None, target.encode(), None, flags, None) == 0)
+
+
+def _jail(root: str, workdir: str, python: list[str]) -> list[str]:
+    """Change this process's root (in its own mount namespace) to a tmpfs that holds only
+    the system folders, the interpreter and its libraries (read-only), /dev, /proc, an
+    empty /tmp and the kernel's working folder: no home, no course checkout, no other
+    submission, no instructor source, no output folder, no copy of the library's files.
+
+    Returns what could not be set up (empty when the jail holds).
+    """
+    libc = _libc()
+    if libc.mount(None, b"/", None, _MS_REC | _MS_PRIVATE, None) != 0:
+        return ["mounts"]
+    os.makedirs(root, exist_ok=True)
+    if libc.mount(b"tmpfs", root.encode(), b"tmpfs", _MS_NOSUID | _MS_NODEV,
+                  b"size=16m,mode=755") != 0:
+        return ["mounts"]
+    failed = [p for p in (*SYSTEM, *python) if os.path.exists(p)
+              and not _bind(libc, p, root + p, writable=False)]
+    failed += [p for p in ("/dev", workdir) if not _bind(libc, p, root + p, writable=True)]
+    os.makedirs(root + "/dev/shm", exist_ok=True)
+    libc.mount(b"tmpfs", (root + "/dev/shm").encode(), b"tmpfs", _MS_NOSUID | _MS_NODEV,
+               b"size=16m,mode=1777")
+    os.makedirs(root + "/proc", exist_ok=True)
+    if libc.mount(b"/proc", (root + "/proc").encode(), None, _MS_BIND | _MS_REC, None) != 0:
+        failed.append("/proc")
+    os.makedirs(root + "/tmp", exist_ok=True)
+    os.chmod(root + "/tmp", 0o1777)
+    if failed:
+        return [f"jail ({', '.join(failed)})"]
+    os.chroot(root)
+    os.chdir("/")
+    return []
 
 
 def _limits(setup: dict[str, Any]) -> None:
@@ -127,7 +166,8 @@ def _import_everything(exercise: str) -> dict[str, Any]:
 
     from . import references
 
-    for name in ("lecture_lib.plotting", "lecture_lib.widgets"):
+    for name in ("lecture_lib.plotting", "lecture_lib.widgets",
+                 "IPython.core.inputtransformer2"):
         try:  # optional: a submission may draw; if they are missing, only its cell fails
             __import__(name)
         except Exception:
@@ -255,7 +295,8 @@ def main(read_fd: int, write_fd: int) -> None:
     outbox = os.fdopen(write_fd, "w", encoding="utf-8")
 
     def reply(nonce: str, **data: Any) -> None:
-        outbox.write(json.dumps({"nonce": nonce, **data}) + "\n")
+        # the newline first ends whatever a student's code left unfinished on the pipe
+        outbox.write("\n" + json.dumps({"nonce": nonce, **data}) + "\n")
         outbox.flush()
 
     setup = json.loads(inbox.readline())
@@ -264,7 +305,10 @@ def main(read_fd: int, write_fd: int) -> None:
     tools = _import_everything(setup["exercise"])
     np = tools["np"]
     if "mounts" not in missing:
-        missing += [f"hide {p}" for p in _hide(setup["hide"])]
+        python = {sys.base_prefix, sys.prefix, *[p for p in sys.path if os.path.isdir(p)
+                                                 and p.startswith((sys.prefix, sys.base_prefix))]}
+        missing += _jail(os.path.join(os.path.dirname(setup["workdir"]), "root"),
+                         setup["workdir"], sorted(python))
     os.makedirs(setup["home"], exist_ok=True)
     if as_root and setup.get("uid") is not None:
         os.chown(setup["workdir"], setup["uid"], setup["gid"])

@@ -63,22 +63,6 @@ def collect(paths: Iterable[Path | str]) -> list[Path]:
     return found
 
 
-def _hidden_folders(library: Library, source: Path, paths: Sequence[Path],
-                   outputs: Sequence[Path | None]) -> list[str]:
-    """What a kernel must not see: the package, the sources, the submissions, the outputs.
-
-    A folder that holds the Python running the grader is left visible (the kernel needs it);
-    the file permissions still keep the kernel's uid out of what it may not write.
-    """
-    python = {Path(sys.prefix).resolve(), Path(sys.executable).resolve().parent}
-    folders = {Path(p).resolve() for p in library.hidden_folders()}
-    folders.add(source.resolve())
-    folders |= {p.resolve().parent for p in paths}
-    folders |= {Path(o).resolve().parent for o in outputs if o is not None}
-    return sorted(str(f) for f in folders
-                  if f != Path("/") and not any(f == q or f in q.parents for q in python))
-
-
 def preload() -> None:
     """Import now what grading will use later, so an edited file on disk cannot change it."""
     import nbformat
@@ -87,8 +71,7 @@ def preload() -> None:
 
 
 def grade_all(paths: Iterable[Path | str], options: Options, jobs: int | None = None,
-              progress: Callable[[Result], None] | None = None,
-              outputs: Sequence[Path | None] = ()) -> list[Result]:
+              progress: Callable[[Result], None] | None = None) -> list[Result]:
     """Grade every submission (``jobs`` at once, each in its own kernel); results in input
     order, returned only once every process a submission started is dead."""
     jobs = jobs or max(1, min(2, os.cpu_count() or 1))
@@ -100,9 +83,8 @@ def grade_all(paths: Iterable[Path | str], options: Options, jobs: int | None = 
     codes = {e: load_tests(e, options.source) for e in exercises}
     with tempfile.TemporaryDirectory(prefix="ik-grade-") as tmp:
         os.chmod(tmp, 0o711)
-        ctx = Context(codes, library, Path(tmp),
-                      _hidden_folders(library, options.source, found, outputs),
-                      options.cell_timeout, options.submission_timeout)
+        ctx = Context(codes, library, Path(tmp), options.cell_timeout,
+                      options.submission_timeout)
 
         def one(path: Path) -> Result:
             start = time.perf_counter()
@@ -189,7 +171,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"ik-grade: isolation: {describe_platform()}", file=sys.stderr)
     start = time.perf_counter()
     options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise)
-    results = grade_all(paths, options, jobs=args.jobs, outputs=(args.json, args.csv))
+    results = grade_all(paths, options, jobs=args.jobs)
     not_enforced = sorted({m for r in results for m in r["extra_data"].get("not_enforced", [])})
     if not_enforced:
         print(f"ik-grade: not enforced here: {', '.join(not_enforced)}", file=sys.stderr)

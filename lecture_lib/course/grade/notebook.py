@@ -79,7 +79,6 @@ class Context:
     codes: Mapping[str, Mapping[str, str]]  # exercise -> task -> test cell text
     library: Library
     workroot: Path
-    hide: Sequence[str]
     cell_timeout: float = 30.0
     submission_timeout: float = 600.0
     limits: Limits = field(default_factory=Limits)
@@ -162,8 +161,8 @@ class StudentRun:
             self.failure = f"The kernel died {self.starts} times; grading stopped."
             return False
         self.starts += 1
-        kernel = Kernel(self.exercise, self.ctx.library, self.ctx.workroot, self.ctx.hide,
-                        self.ctx.limits, kernel_uid())
+        kernel = Kernel(self.exercise, self.ctx.library, self.ctx.workroot, self.ctx.limits,
+                        kernel_uid())
         if kernel.ready.status != "ok":
             kernel.kill()
             self.failure = "The grading kernel did not start."

@@ -26,7 +26,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -70,15 +70,6 @@ class Library:
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
         return folder
-
-    def hidden_folders(self) -> list[str]:
-        """The installed package, and the checkout around it (its history and tests)."""
-        found = [str(self.root)]
-        checkout = self.root.parent
-        if (checkout / "pyproject.toml").is_file():
-            found += [str(checkout / name) for name in (".git", "tests", "exercises")
-                      if (checkout / name).is_dir()]
-        return found
 
 
 def become_subreaper() -> bool:
@@ -189,7 +180,7 @@ class Reply:
 class Kernel:
     """One grading kernel for one exercise; see the module's docstring."""
 
-    def __init__(self, exercise: str, library: Library, workroot: Path, hide: Sequence[str],
+    def __init__(self, exercise: str, library: Library, workroot: Path,
                  limits: Limits, uid: int | None) -> None:
         self.exercise, self.limits, self.uid = exercise, limits, uid
         self.folder = Path(os.path.join(workroot, f"k{next(_uids)}"))
@@ -217,8 +208,8 @@ class Kernel:
         os.set_blocking(self._to, False)
         self._buffer = b""
         processes = limits.processes if uid is not None else _user_tasks() + limits.processes
-        self.ready = self.ask("setup", 60.0, exercise=exercise, hide=list(hide), uid=uid,
-                              gid=uid, workdir=str(work), home=str(work / "home"),
+        self.ready = self.ask("setup", 60.0, exercise=exercise, uid=uid,
+                              gid=uid, workdir=str(work), library=str(lib), home=str(work / "home"),
                               memory_mb=limits.memory_mb, file_mb=limits.file_mb,
                               cpu_seconds=limits.cpu_seconds, processes=processes)
 
