@@ -160,7 +160,7 @@ def iiwa14() -> Chain:
     return Chain(joints, tip=(0, 0, 0.126))
 
 
-def y_tree(limits: bool = True) -> Tree:
+def y_tree(limits: bool = False) -> Tree:
     """Buss's Y-shaped test tree: a trunk that forks into two arms, one end effector each.
 
     From Buss's IK demo (``BuildTreeYShape`` in Buss & Kim's selectively damped least
@@ -185,13 +185,15 @@ def y_tree(limits: bool = True) -> Tree:
     Parameters
     ----------
     limits : bool
-        Give every hinge Buss's limits, ±180°.
+        Give every hinge the ±180° limits of Buss's nodes. His demo leaves joint limits off,
+        and so does the default here: with them a hinge cannot turn past ±π, and descents
+        stall there (``secondary="center"`` needs them, though).
 
     Examples
     --------
     >>> tree = y_tree()
-    >>> tree.dof, tree.tip_count, tree.parents
-    (7, 2, (-1, 0, 0, 1, 2, 3, 4))
+    >>> tree.dof, tree.tip_count, tree.parents, tree.has_limits
+    (7, 2, (-1, 0, 0, 1, 2, 3, 4), False)
     >>> np.round(tree.end_effectors(np.zeros(7)), 12) + 0.0
     array([[ 0.7,  2. ,  0. ],
            [-0.8,  1.9,  0. ]])

@@ -151,7 +151,7 @@ def test_limits_hold_and_batches_agree_with_a_secondary():
 
 
 def test_a_tree_takes_a_secondary_task_too():
-    tree = ll.robots.y_tree()
+    tree = ll.robots.y_tree(limits=True)
     goals = ll.robots.reachable_goals(tree, 30, seed=14)
     plain = ll.solve_ik_batch(tree, goals, method="dls", restarts=0)
     second = ll.solve_ik_batch(tree, goals, method="dls", restarts=0, secondary="center")

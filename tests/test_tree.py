@@ -104,8 +104,9 @@ def test_y_tree_is_buss_y_shape():
                                atol=1e-12)
     np.testing.assert_allclose(k.e, [(0.7, 2.0, 0), (-0.8, 1.9, 0)], atol=1e-12)
     assert tree.branch_joints(0) == (0, 1, 3, 5) and tree.branch_joints(1) == (0, 2, 4, 6)
-    np.testing.assert_allclose(tree.upper, np.pi)
-    assert not ll.robots.y_tree(limits=False).has_limits
+    assert not tree.has_limits  # as in Buss's demo
+    np.testing.assert_allclose(ll.robots.y_tree(limits=True).upper, np.pi)
+    np.testing.assert_allclose(ll.robots.y_tree(limits=True).lower, -np.pi)
 
 
 @pytest.mark.parametrize("method", ["dls", "sdls", "pinv", "ccd"])
@@ -153,7 +154,7 @@ def test_tree_single_and_batched_solves_agree(method):
 def test_weights_decide_which_end_effector_wins_when_both_cannot(method):
     """Both goals beyond reach, on opposite sides, pull the trunk opposite ways: the end
     effector with the larger weight comes closer to its goal."""
-    tree = ll.robots.y_tree(limits=False)
+    tree = ll.robots.y_tree()
     goals = np.array([[3.0, 0.8, 0.0], [-3.0, 0.8, 0.0]])  # both beyond reach
     near = {}
     for w in ([10.0, 1.0], [1.0, 10.0]):
@@ -164,7 +165,7 @@ def test_weights_decide_which_end_effector_wins_when_both_cannot(method):
 
 
 def test_unreachable_tree_goal_ends_with_a_status_and_finite_history():
-    tree = ll.robots.y_tree()
+    tree = ll.robots.y_tree(limits=True)
     r = ll.solve_ik(tree, [[5.0, 0.0, 0.0], [-0.8, 1.9, 0.0]])
     assert r.status == "unreachable" and not r.converged
     assert np.all(np.isfinite(r.phis)) and np.all(np.isfinite(r.errors))
