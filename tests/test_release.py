@@ -7,7 +7,8 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from lecture_lib.course.release import main, release, strip_source, student_version, to_text
+from lecture_lib.course.release import (autograder, leaks, main, release, secrets_of, strip_source,
+                                        student_kit, student_version, to_text)
 from lecture_lib.grading import EXERCISES, get_task
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -113,3 +114,46 @@ def test_student_version_clears_outputs_and_keeps_ids():
     assert student.cells[1].outputs == [] and student.cells[1].execution_count is None
     assert [c.id for c in student.cells] == [c.id for c in nb.cells]
     assert to_text(student).endswith("}\n")
+
+
+# --- the student kit and the Gradescope autograder ---------------------------------------
+
+
+def test_the_student_kit_holds_no_source_no_test_and_no_solution(tmp_path):
+    kit = student_kit(tmp_path / "kit")
+    files = {p.relative_to(kit).as_posix() for p in kit.rglob("*") if p.is_file()}
+    assert "exercises/source" not in {str(Path(f).parent) for f in files}
+    assert not any(f.startswith(("tests/", ".git", "exercises/source")) for f in files)
+    assert {f"exercises/{p.name}" for p in RELEASED} <= files
+    assert {"README.md", "pyproject.toml", "lecture_lib/__init__.py",
+            "binder/requirements.txt", "notebooks/00_index.ipynb"} <= files
+    secrets = secrets_of(ROOT / "exercises" / "source")
+    assert len(secrets) >= 2 * len(EXERCISES) * 2  # each task: a solution, a hidden line
+    assert leaks(kit, secrets) == []
+    with pytest.raises(ValueError, match="not empty"):
+        student_kit(kit)
+
+
+def test_the_leak_check_finds_a_solution_however_it_is_spaced(tmp_path):
+    """Control: a solution block pasted into a kit file is found (so the test above can
+    fail), and so is a hidden check line."""
+    secrets = secrets_of(ROOT / "exercises" / "source")
+    (tmp_path / "notes.md").write_text(
+        "l1, l2 = lengths\n  phi1, phi2 = phi\n    return np.array([l1 * np.cos(phi1) + "
+        "l2 * np.cos(phi1 + phi2),\n l1 * np.sin(phi1) + l2 * np.sin(phi1 + phi2)])\n",
+        encoding="utf-8")
+    hidden = next(s for s in secrets if s.startswith('check("dls_step"'))
+    (tmp_path / "more.py").write_text(f"# {hidden}\n", encoding="utf-8")
+    found = leaks(tmp_path, secrets)
+    assert [f.split(":")[0] for f in found] == ["more.py", "notes.md"]
+
+
+def test_the_gradescope_autograder_pins_its_exercise(tmp_path):
+    out = autograder(tmp_path / "ag", "03_arm_2d")
+    script = (out / "run_autograder").read_text(encoding="utf-8")
+    assert "--exercise 03_arm_2d" in script and "chmod -R go-rwx exercises/source" in script
+    assert (out / "run_autograder").stat().st_mode & 0o111
+    assert (out / "source" / "exercises" / "source" / "03_arm_2d.ipynb").is_file()
+    assert 'pip install ".[course]"' in (out / "setup.sh").read_text(encoding="utf-8")
+    with pytest.raises(ValueError, match="--exercise 99_nope"):
+        autograder(tmp_path / "other", "99_nope")

@@ -301,7 +301,10 @@ def main(read_fd: int, write_fd: int) -> None:
 
     setup = json.loads(inbox.readline())
     as_root = os.geteuid() == 0
-    missing = _namespaces(as_root)
+    if setup.get("sandbox", True):
+        missing = _namespaces(as_root)
+    else:
+        missing = ["network", "mounts"]
     tools = _import_everything(setup["exercise"])
     np = tools["np"]
     if "mounts" not in missing:

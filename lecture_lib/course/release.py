@@ -12,7 +12,7 @@ way nbgrader and otter-grader read them::
 
     check("fk_2d", fk_2d)
     # BEGIN HIDDEN TESTS
-    check("fk_2d", fk_2d, hidden=True, seed=60231)
+    check("fk_2d", fk_2d, hidden=True, seed=1234)
     # END HIDDEN TESTS
 
 The student version ``exercises/NN_name.ipynb`` has every solution block replaced by
@@ -159,6 +159,133 @@ def release(source_dir: Path | str | None = None, out_dir: Path | str | None = N
     return changed
 
 
+#: What a student kit holds, from the course root: everything a student runs, nothing else.
+KIT = ("README.md", "pyproject.toml", "LICENSE", "lecture_lib", "notebooks", "binder",
+       "exercises/README.md")
+
+RUN_AUTOGRADER = """#!/usr/bin/env bash
+# Gradescope runs this as root in a fresh container per submission. The grader drops each
+# kernel to its own unprivileged uid; the instructor sources stay readable by root only.
+set -euo pipefail
+cd /autograder/source
+chmod -R go-rwx exercises/source
+submission=$(find /autograder/submission -name '*.ipynb' | sort | head -n 1)
+exec python3 -m lecture_lib.grade "$submission" --exercise {exercise} \\
+    --source exercises/source --json /autograder/results/results.json
+"""
+
+SETUP_SH = """#!/usr/bin/env bash
+set -euo pipefail
+cd /autograder/source
+python3 -m pip install ".[course]"
+"""
+
+
+def _ignored(folder: str, names: list[str]) -> set[str]:
+    return {n for n in names if n in ("__pycache__", ".ipynb_checkpoints") or n.endswith(".pyc")}
+
+
+def _copy_course(root: Path, out: Path, extra: Sequence[str] = ()) -> None:
+    import shutil
+    for rel in (*KIT, *extra):
+        src = root / rel
+        if src.is_dir():
+            shutil.copytree(src, out / rel, ignore=_ignored, dirs_exist_ok=True)
+        elif src.is_file():
+            (out / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, out / rel)
+    for released in sorted((root / "exercises").glob("*.ipynb")):
+        shutil.copy2(released, out / "exercises" / released.name)
+
+
+def secrets_of(source_dir: Path) -> set[str]:
+    """What no student file may contain: each solution block and each hidden-test line of
+    the sources, whitespace-normalized (a block is a secret as a whole; a line such as
+    ``xs.append(x)`` alone is not)."""
+    found: set[str] = set()
+    for src in sorted(source_dir.glob("*.ipynb")):
+        for cell in nbformat.read(src, as_version=4).cells:
+            block: list[str] | None = None
+            for line in cell.source.splitlines():
+                if _is_marker(line, BEGIN_SOLUTION) or _is_marker(line, BEGIN_HIDDEN):
+                    block = []
+                elif _is_marker(line, END_SOLUTION) or _is_marker(line, END_HIDDEN):
+                    text = " ".join(" ".join(block or []).split())
+                    if len(text) >= 12:
+                        found.add(text)
+                    block = None
+                elif block is not None:
+                    block.append(line)
+                    if "hidden=True" in line:
+                        found.add(" ".join(line.split()))
+    return found
+
+
+def leaks(folder: Path, secrets: set[str]) -> list[str]:
+    """``file: secret`` for every secret found in a text file under ``folder``."""
+    found = []
+    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):
+            continue
+        if path.suffix == ".ipynb":  # compare cell text, not JSON-escaped lines
+            try:
+                text = "\n".join(c.source for c in nbformat.reads(text, as_version=4).cells)
+            except Exception:
+                pass
+        flat = " ".join(text.split())
+        found += [f"{path.relative_to(folder)}: {s[:60]}" for s in sorted(secrets) if s in flat]
+    return found
+
+
+def student_kit(out: Path | str, source_dir: Path | str | None = None) -> Path:
+    """The folder to publish for students (its own repository, the one Binder points at):
+    the library, the lecture notebooks, the released exercises, the Binder config and the
+    README; never ``exercises/source``, the tests or the history.
+
+    Raises
+    ------
+    ValueError
+        If a released notebook is stale, ``out`` is not empty, or a file of the kit holds a
+        line of a solution or of a hidden test.
+    """
+    source = course_folder(source_dir, "exercises/source", "--source", "instructor notebooks")
+    root = source.parent.parent
+    stale = release(source, check=True)
+    if stale:
+        raise ValueError(f"released notebooks out of date: {', '.join(map(str, stale))} "
+                         f"(run ik-release first)")
+    out = Path(out)
+    if out.exists() and any(out.iterdir()):
+        raise ValueError(f"--kit {out}: the folder is not empty")
+    out.mkdir(parents=True, exist_ok=True)
+    _copy_course(root, out)
+    found = leaks(out, secrets_of(source))
+    if found:
+        raise ValueError("the kit would hand out solutions: " + "; ".join(found[:5]))
+    return out
+
+
+def autograder(out: Path | str, exercise: str, source_dir: Path | str | None = None) -> Path:
+    """A Gradescope autograder folder for one exercise (zip its contents): ``setup.sh``,
+    ``run_autograder`` with ``--exercise`` pinned, and the course with its sources under
+    ``source/``."""
+    source = course_folder(source_dir, "exercises/source", "--source", "instructor notebooks")
+    if not (source / f"{exercise}.ipynb").is_file():
+        raise ValueError(f"--exercise {exercise}: no {exercise}.ipynb in {source}")
+    out = Path(out)
+    course = out / "source"
+    if course.exists() and any(course.iterdir()):
+        raise ValueError(f"--autograder {out}: {course} is not empty")
+    _copy_course(source.parent.parent, course, extra=("exercises/source",))
+    for name, text in (("run_autograder", RUN_AUTOGRADER.format(exercise=exercise)),
+                       ("setup.sh", SETUP_SH)):
+        (out / name).write_text(text, encoding="utf-8")
+        (out / name).chmod(0o755)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Write (or ``--check``) the student notebooks; 0 when done, 1 if stale, 2 on an error."""
     parser = argparse.ArgumentParser(
@@ -173,8 +300,24 @@ def main(argv: Sequence[str] | None = None) -> int:
                              "holds the source folder, exercises/)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if a student notebook is out of date")
+    parser.add_argument("--kit", type=Path, default=None,
+                        help="instead, build the student kit in this (empty) folder: what to "
+                             "publish for students, without sources or hidden tests")
+    parser.add_argument("--autograder", type=Path, default=None,
+                        help="instead, build a Gradescope autograder folder here for "
+                             "--exercise (with its sources)")
+    parser.add_argument("--exercise", default=None, help="the exercise of --autograder")
     args = parser.parse_args(argv)
     try:
+        if args.kit is not None:
+            print(f"wrote the student kit to {student_kit(args.kit, args.source)}")
+            return 0
+        if args.autograder is not None:
+            if not args.exercise:
+                raise ValueError("--autograder needs --exercise NN_name")
+            written = autograder(args.autograder, args.exercise, args.source)
+            print(f"wrote the autograder to {written}")
+            return 0
         changed = release(args.source, args.out, check=args.check)
     except (OSError, ValueError) as exc:
         print(f"ik-release: {exc}", file=sys.stderr)

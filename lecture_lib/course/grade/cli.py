@@ -33,6 +33,7 @@ class Options:
     cell_timeout: float = 30.0
     submission_timeout: float = 600.0
     exercise: str | None = None
+    sandbox: bool = True
 
 
 def source_folder(given: Path | None, exercises: Iterable[str]) -> Path:
@@ -84,7 +85,7 @@ def grade_all(paths: Iterable[Path | str], options: Options, jobs: int | None = 
     with tempfile.TemporaryDirectory(prefix="ik-grade-") as tmp:
         os.chmod(tmp, 0o711)
         ctx = Context(codes, library, Path(tmp), options.cell_timeout,
-                      options.submission_timeout)
+                      options.submission_timeout, sandbox=options.sandbox)
 
         def one(path: Path) -> Result:
             start = time.perf_counter()
@@ -127,6 +128,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=None,
                    help="submissions graded at once (default: 2, or 1 on one core)")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
+    p.add_argument("--no-sandbox", action="store_true",
+                   help="run kernels as this user, without namespaces or jail (what a grader "
+                        "that is not root may get at worst; for testing that case)")
     return p
 
 
@@ -170,7 +174,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     print(f"ik-grade: isolation: {describe_platform()}", file=sys.stderr)
     start = time.perf_counter()
-    options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise)
+    options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise,
+                      sandbox=not args.no_sandbox)
     results = grade_all(paths, options, jobs=args.jobs)
     not_enforced = sorted({m for r in results for m in r["extra_data"].get("not_enforced", [])})
     if not_enforced:

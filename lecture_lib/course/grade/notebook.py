@@ -82,6 +82,8 @@ class Context:
     cell_timeout: float = 30.0
     submission_timeout: float = 600.0
     limits: Limits = field(default_factory=Limits)
+    #: ``False``: no uid, namespaces or jail, what a grader that is not root may get at worst
+    sandbox: bool = True
     secret: bytes = field(default_factory=lambda: os.urandom(16))
 
     def hidden_seed(self, task: str, seed: int | None) -> int:
@@ -162,7 +164,7 @@ class StudentRun:
             return False
         self.starts += 1
         kernel = Kernel(self.exercise, self.ctx.library, self.ctx.workroot, self.ctx.limits,
-                        kernel_uid())
+                        kernel_uid() if self.ctx.sandbox else None, self.ctx.sandbox)
         if kernel.ready.status != "ok":
             kernel.kill()
             self.failure = "The grading kernel did not start."
@@ -391,5 +393,5 @@ def describe_platform() -> str:
         return ("not Linux: no namespaces, no /proc sweep, no subreaper; kernels run as this "
                 "user with rlimits only")
     if os.geteuid() == 0:
-        return "root: each kernel drops to its own uid"
+        return "root: each kernel drops to its own uid, in its own namespaces and jail"
     return "not root: kernels run as this user (see the README's threat model)"

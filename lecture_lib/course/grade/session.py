@@ -181,7 +181,7 @@ class Kernel:
     """One grading kernel for one exercise; see the module's docstring."""
 
     def __init__(self, exercise: str, library: Library, workroot: Path,
-                 limits: Limits, uid: int | None) -> None:
+                 limits: Limits, uid: int | None, sandbox: bool = True) -> None:
         self.exercise, self.limits, self.uid = exercise, limits, uid
         self.folder = Path(os.path.join(workroot, f"k{next(_uids)}"))
         self.folder.mkdir(mode=0o711)
@@ -208,7 +208,7 @@ class Kernel:
         os.set_blocking(self._to, False)
         self._buffer = b""
         processes = limits.processes if uid is not None else _user_tasks() + limits.processes
-        self.ready = self.ask("setup", 60.0, exercise=exercise, uid=uid,
+        self.ready = self.ask("setup", 60.0, exercise=exercise, uid=uid, sandbox=sandbox,
                               gid=uid, workdir=str(work), library=str(lib), home=str(work / "home"),
                               memory_mb=limits.memory_mb, file_mb=limits.file_mb,
                               cpu_seconds=limits.cpu_seconds, processes=processes)
