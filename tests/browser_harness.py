@@ -307,3 +307,210 @@ class LabPage:
     def demo_outputs(self):
         """The output areas that hold a demo (its ``.ik-readout``), in notebook order."""
         return self.page.locator(".jp-OutputArea-output", has=self.page.locator(".ik-readout"))
+
+
+# The kernel's own log: stderr and errors that belong to no cell -------------------------
+_JS_KERNEL_LOG = """() => {
+  if (window.__ikKernelLog) return true;
+  const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+  window.__ikKernelLog = [];
+  kernel.iopubMessage.connect((_, msg) => {
+    const type = msg.header.msg_type;
+    if ((type === 'stream' && msg.content.name === 'stderr') || type === 'error')
+      window.__ikKernelLog.push(`${type} (reply to ${(msg.parent_header || {}).msg_type}): `
+        + (msg.content.text || `${msg.content.ename}: ${msg.content.evalue}`).slice(0, 300));
+  });
+  return true;
+}"""
+
+
+def watch_kernel_log(page) -> None:
+    """Record every stderr/error message the kernel sends, whichever cell or comm it
+    answers (e.g. ``No such comm`` after a message to a closed widget): see
+    :func:`kernel_log`."""
+    page.evaluate(_JS_KERNEL_LOG)
+
+
+def kernel_log(page) -> list[str]:
+    """What the kernel wrote to stderr or raised since :func:`watch_kernel_log`."""
+    return page.evaluate("() => window.__ikKernelLog || null") or []
+
+
+# Latency: keydown -> changed readout text and changed canvas pixels, timed in the page ------
+_JS_PROBE = """(demo) => {
+  const canvas = demo.querySelector('.jupyter-matplotlib-canvas-div canvas');
+  const readout = demo.querySelector('.ik-readout');
+  if (!canvas || !readout) return false;
+  if (demo.__ikProbe) return true;
+  const ctx = canvas.getContext('2d');
+  const checksum = () => {
+    const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+    let s = 0;
+    for (let i = 0; i < d.length; i += 4) s = (s * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) | 0;
+    return s;
+  };
+  const p = {t0: null, canvasAt: null, textAt: null, frames: [], sum: checksum(),
+             changedFrames: [], checksum};
+  const draw = ctx.drawImage;
+  ctx.drawImage = function (...args) {
+    draw.apply(this, args);
+    const t = performance.now();
+    p.frames.push(t);
+    const s = checksum();
+    if (s !== p.sum) {
+      p.sum = s;
+      p.changedFrames.push(t);
+      if (p.t0 !== null && p.canvasAt === null) p.canvasAt = t;
+    }
+  };
+  new MutationObserver(() => {
+    if (p.t0 !== null && p.textAt === null) p.textAt = performance.now();
+  }).observe(readout, {subtree: true, childList: true, characterData: true});
+  demo.addEventListener('keydown', () => {
+    if (p.armed) { p.armed = false; p.t0 = performance.now(); }
+  }, true);
+  demo.__ikProbe = p;
+  return true;
+}"""
+
+
+def install_probe(demo) -> bool:
+    """Hook the demo's canvas (``drawImage``, pixel checksum) and readout (a
+    MutationObserver); False if the demo has no ipympl canvas or readout."""
+    return demo.evaluate(_JS_PROBE)
+
+
+def arm_probe(demo) -> None:
+    demo.evaluate("d => { const p = d.__ikProbe; p.sum = p.checksum(); p.t0 = null; "
+                  "p.canvasAt = null; p.textAt = null; p.armed = true; }")
+
+
+def probe_result(demo) -> dict:
+    return demo.evaluate("d => { const p = d.__ikProbe; return {t0: p.t0, canvas: p.canvasAt "
+                         "=== null ? null : p.canvasAt - p.t0, text: p.textAt === null ? null "
+                         ": p.textAt - p.t0, frames: p.frames.length, "
+                         "changed: p.changedFrames.slice(-400), now: performance.now()}; }")
+
+
+def wait_quiet(demo, quiet_ms: float = 150.0, timeout: float = 10.0) -> None:
+    """Until the canvas has not repainted for ``quiet_ms``."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        last = demo.evaluate("d => { const f = d.__ikProbe.frames; return f.length ? "
+                             "performance.now() - f[f.length - 1] : 1e9; }")
+        if last >= quiet_ms:
+            return
+        time.sleep(0.05)
+
+
+def percentile(values, q: float) -> float:
+    """The q-th percentile (0-100), linear between ranks; NaN for no values."""
+    v = sorted(values)
+    if not v:
+        return float("nan")
+    k = (len(v) - 1) * q / 100.0
+    lo, hi = int(k), min(int(k) + 1, len(v) - 1)
+    return v[lo] + (v[hi] - v[lo]) * (k - lo)
+
+
+def measure_key_latency(page, demo, handle, presses: int, key: str = "ArrowRight",
+                        timeout: float = 5.0) -> dict:
+    """Press ``key`` on a slider ``presses`` times, one at a time; per press the ms from
+    keydown to changed readout text and to changed canvas pixels (both timed in the page).
+
+    Returns ``{"text": [...], "canvas": [...], "missed": n}`` (``missed``: presses after
+    which either did not change within ``timeout``).
+    """
+    if not install_probe(demo):
+        raise AssertionError("no ipympl canvas and readout to time in this demo")
+    handle.focus()
+    text, canvas, missed = [], [], 0
+    for _ in range(presses):
+        wait_quiet(demo)
+        arm_probe(demo)
+        page.keyboard.press(key)
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            r = probe_result(demo)
+            if r["canvas"] is not None and r["text"] is not None:
+                break
+            time.sleep(0.01)
+        if r["canvas"] is None or r["text"] is None:
+            missed += 1
+            continue
+        text.append(r["text"])
+        canvas.append(r["canvas"])
+    return {"text": text, "canvas": canvas, "missed": missed}
+
+
+def measure_drag(page, demo, start: tuple[float, float], end: tuple[float, float],
+                 duration: float = 1.5, rate: float = 60.0) -> dict:
+    """Drag the mouse on the demo's canvas from ``start`` to ``end`` (fractions of the
+    canvas size) for ``duration`` s at ``rate`` moves/s; count the canvas repaints with
+    changed pixels during the drag and time the catch-up after the last move.
+    """
+    install_probe(demo)
+    canvas = demo.locator(".jupyter-matplotlib-canvas-div canvas").first
+    canvas.evaluate("c => c.scrollIntoView({block: 'center'})")
+    wait_quiet(demo)
+
+    box = canvas.bounding_box()
+
+    def at(f):
+        return box["x"] + f[0] * box["width"], box["y"] + f[1] * box["height"]
+
+    n = max(2, int(duration * rate))
+    page.mouse.move(*at(start))
+    t_start = demo.evaluate("d => performance.now()")
+    page.mouse.down()
+    box = canvas.bounding_box()  # again: a press focuses the canvas (which may scroll)
+    t0 = time.monotonic()
+    for i in range(1, n + 1):
+        f = i / n
+        page.mouse.move(*at((start[0] + f * (end[0] - start[0]),
+                             start[1] + f * (end[1] - start[1]))))
+        sleep = t0 + i / rate - time.monotonic()
+        if sleep > 0:
+            time.sleep(sleep)
+    t_last = demo.evaluate("d => performance.now()")
+    page.mouse.up()
+    wait_quiet(demo, quiet_ms=400.0)
+    changed = [t for t in probe_result(demo)["changed"] if t >= t_start]
+    during = [t for t in changed if t <= t_last]
+    seconds = (t_last - t_start) / 1000.0
+    return {"moves": n, "seconds": seconds, "updates": len(during),
+            "updates_per_s": len(during) / seconds if seconds > 0 else 0.0,
+            "catch_up_ms": (max(changed) - t_last) if changed else None}
+
+
+def shutdown_kernels(server: LabServer) -> None:
+    """Delete the server's kernels (one notebook's kernel, once it is checked)."""
+    with contextlib.suppress(OSError):
+        for k in server.kernels():
+            server.api("DELETE", f"/api/kernels/{k['id']}", timeout=5)
+
+
+# Slides: how tall each slide's content is, against the viewport -------------------------
+_JS_SLIDE_HEIGHTS = """async () => {
+  const slides = Reveal.getSlides();
+  const out = [];
+  for (const s of slides) {
+    const idx = Reveal.getIndices(s);
+    Reveal.slide(idx.h, idx.v, idx.f === undefined ? -1 : 1000);
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    // every fragment shown: the slide at its tallest
+    s.querySelectorAll('.fragment').forEach(f => f.classList.add('visible'));
+    const scale = Reveal.getScale();
+    const title = (s.querySelector('h1, h2, h3') || {}).textContent || '';
+    out.push({h: idx.h, v: idx.v, title: title.trim().slice(0, 60),
+              content: Math.max(s.scrollHeight, s.getBoundingClientRect().height / scale) * scale,
+              viewport: window.innerHeight});
+  }
+  return out;
+}"""
+
+
+def slide_heights(page) -> list[dict]:
+    """Per slide of the reveal.js deck open in ``page``: its content height in viewport
+    pixels (all fragments shown, at the deck's scale) and the viewport's height."""
+    return page.evaluate(_JS_SLIDE_HEIGHTS)

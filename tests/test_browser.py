@@ -1,14 +1,21 @@
 """The course as a student sees it: JupyterLab in headless Chromium, sliders moved by keyboard.
 
-For each notebook, run all cells in JupyterLab, then for every demo: focus a slider's
-handle, press ArrowRight, and check that the printed end effector (``.ik-readout``) and
-the drawn ipympl figure (element screenshots before and after) both change. Any
-stderr/error output fails, and so does a widget shown as anything but a live widget: that
-is what a missing widget front end looks like (``test_missing_widget_frontend_fails``
-proves the check catches it). A static deck from ``python -m lecture_lib.slides`` is opened
-from ``file://`` with the network cut off, and moves to its next slide.
+Every lecture notebook in notebooks/ (globbed: added or renamed ones too) is opened and run
+all; then every demo: its first slider is moved by keyboard and its readout
+(``.ik-readout``) and ipympl figure (element screenshots before and after) must change;
+every other slider must change the readout; keydown -> changed readout text and -> changed
+canvas pixels are timed in the page (printed; bounded only loosely, the real numbers come
+from ``benchmarks/latency.py``); demos with a draggable goal (``.ik-draggable``) are
+dragged with the mouse, and every iteration scrubber is played with its Play button. Any
+stderr/error output in a cell, any stderr or error the kernel sends outside a cell (its
+log, e.g. ``No such comm``), and a widget shown as anything but a live widget fails: that
+last one is what a missing widget front end looks like (``test_missing_widget_frontend_fails``
+proves the check catches it). Every deck from ``lecture_lib.course.slides`` is measured at
+1280x720: no slide may need scrolling. A static deck is opened from ``file://`` with the
+network cut off, and moves to its next slide.
 
-Needs Chromium and Playwright (skipped without them): ``apt-get install -y chromium
+Needs Chromium and Playwright (skipped without them; with IK_REQUIRE_BROWSER=1, as in CI,
+missing tools or broken timing machinery fail): ``apt-get install -y chromium
 fonts-dejavu-core`` and ``pip install -e ".[dev]"``. Run with ``pytest -m browser``.
 On failure, screenshots are saved under pytest's tmp folder; the message gives the path.
 """
@@ -28,7 +35,14 @@ from browser_harness import (
     LabPage,
     LabServer,
     find_chromium,
+    kernel_log,
     launch_chromium,
+    measure_drag,
+    measure_key_latency,
+    percentile,
+    shutdown_kernels,
+    slide_heights,
+    watch_kernel_log,
 )
 
 pytestmark = pytest.mark.browser
@@ -52,18 +66,14 @@ if CHROMIUM is None:
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
-# notebook -> the slider each of its demos is moved by (the first of these the demo has)
-CASES = {
-    "01_forward_kinematics.ipynb": ("phi1",),
-    "06_jacobian_ik.ipynb": ("goal_x", "goal-x"),
-}
-# IK_BROWSER_ALL=1 checks every notebook's demos (about 10 s more per notebook)
-if os.environ.get("IK_BROWSER_ALL") == "1":
-    CASES |= {nb.name: ("phi1", "goal_x", "goal-x", "x0", "x", "t")
-              for nb in sorted(NOTEBOOKS.glob("*.ipynb")) if nb.name not in CASES}
+# every lecture notebook, whatever they are called (notebooks are added and renamed)
+LECTURE = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
 PRESSES = 15  # ArrowRight presses: 15 slider steps (0.15 rad for a joint angle)
 TIMEOUT = 30.0  # seconds for anything the page does after a key press
-
+LATENCY_PRESSES = 6  # timed presses per demo (the benchmark times more)
+# loose bounds: a shared 2-core machine; benchmarks/latency.py reports the real numbers
+LATENCY_BOUND_MS = {"text": 1000.0, "canvas": 1500.0}
+DRAG_MIN_UPDATES_PER_S = 5.0
 
 @pytest.fixture(scope="module")
 def browser():
@@ -75,7 +85,7 @@ def browser():
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    server = LabServer(tmp_path_factory.mktemp("lab"), [NOTEBOOKS / nb for nb in CASES])
+    server = LabServer(tmp_path_factory.mktemp("lab"), [NOTEBOOKS / nb for nb in LECTURE])
     with server:
         yield server
 
@@ -138,9 +148,15 @@ def check_demo(page, demo, names, label: str, shots: Path | None = None) -> dict
 
     With ``shots``, the whole demo is saved there before and after (``LABEL-before.png``).
     """
-    name = next((n for n in names if demo.locator(f".ik-{n}").count()), None)
-    assert name, f"{label}: no slider with class {['ik-' + n for n in names]}"
-    handle = demo.locator(f".ik-{name} [role='slider']").first
+    if names is None:  # the demo's first slider
+        handle = demo.locator(".widget-slider [role='slider']").first
+        assert handle.count(), f"{label}: no slider"
+        name = handle.evaluate("h => (Array.from(h.closest('.widget-slider').classList)"
+                               ".find(c => c.startsWith('ik-')) || '?').slice(3)")
+    else:
+        name = next((n for n in names if demo.locator(f".ik-{n}").count()), None)
+        assert name, f"{label}: no slider with class {['ik-' + n for n in names]}"
+        handle = demo.locator(f".ik-{name} [role='slider']").first
     readout = demo.locator(".ik-readout").first
     canvas = demo.locator(".jupyter-matplotlib-canvas-div canvas").first
     handle.scroll_into_view_if_needed()
@@ -152,8 +168,9 @@ def check_demo(page, demo, names, label: str, shots: Path | None = None) -> dict
     if shots:
         demo.screenshot(path=str(shots / f"{label}-before.png"))
     handle.focus()
+    at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
     for _ in range(PRESSES):
-        page.keyboard.press("ArrowRight")
+        page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
     poll(lambda: handle.get_attribute("aria-valuenow") != value0,
          what=f"{label}: slider {name} moved")
     poll(lambda: end_effector(readout.inner_text()) not in (None, e0),
@@ -172,22 +189,106 @@ def check_demo(page, demo, names, label: str, shots: Path | None = None) -> dict
             "changed_pixels": n}
 
 
-def check_notebook(page, server: LabServer, notebook: str, names,
-                   shots: Path | None = None) -> list:
-    """Open, run all, no problems, then every demo answers its slider."""
+def move_every_slider(page, demo, label: str) -> int:
+    """Press a few arrow keys on each of the demo's sliders; each must change the readout."""
+    handles = demo.locator(".widget-slider [role='slider']")
+    readout = demo.locator(".ik-readout").first
+    for i in range(handles.count()):
+        handle = handles.nth(i)
+        handle.scroll_into_view_if_needed()
+        text0 = readout.inner_text()
+        at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
+        handle.focus()
+        for _ in range(5):
+            page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+        poll(lambda: readout.inner_text() != text0,  # noqa: B023 (polled at once)
+             what=f"{label}: readout changed after slider {i + 1} moved")
+    return handles.count()
+
+
+def time_demo(page, demo, label: str) -> dict:
+    """Keydown to changed readout and canvas, timed in the page; printed and loosely bound."""
+    handle = demo.locator(".widget-slider [role='slider']").first
+    handle.scroll_into_view_if_needed()
+    r = measure_key_latency(page, demo, handle, LATENCY_PRESSES)
+    assert len(r["canvas"]) >= LATENCY_PRESSES - 1, (
+        f"{label}: the timing machinery saw {len(r['canvas'])} of {LATENCY_PRESSES} "
+        f"updates ({r})")
+    row = {"demo": label,
+           **{f"{what}_p{q}": percentile(r[what], q) for what in ("text", "canvas")
+              for q in (50, 95)}}
+    for what, bound in LATENCY_BOUND_MS.items():
+        assert row[f"{what}_p50"] < bound, f"{label}: {what} p50 {row[what + '_p50']:.0f} ms"
+    return row
+
+
+def check_drag(page, demo, label: str) -> dict:
+    """Drag on the left panel: the goal and the arm follow, fast enough, and catch up."""
+    readout = demo.locator(".ik-readout").first
+    text0 = readout.inner_text()
+    r = measure_drag(page, demo, start=(0.22, 0.5), end=(0.34, 0.35), duration=1.5)
+    assert readout.inner_text() != text0, f"{label}: the drag did not move the goal"
+    print(label, r)
+    assert r["updates_per_s"] >= DRAG_MIN_UPDATES_PER_S, f"{label}: drag {r}"
+    assert r["catch_up_ms"] is not None and r["catch_up_ms"] < 3000, f"{label}: drag {r}"
+    return {"demo": label, **r}
+
+
+def check_play(page, demo, label: str) -> dict:
+    """Play from iteration 0: the scrubber advances by itself and the figure changes."""
+    step = demo.locator(".ik-step [role='slider']").first
+    step.scroll_into_view_if_needed()
+    readout = demo.locator(".ik-step .widget-readout").first  # type the value, as a student can
+    readout.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.type("0")
+    page.keyboard.press("Enter")
+    poll(lambda: step.get_attribute("aria-valuenow") == "0", what=f"{label}: scrubber at 0")
+    canvas = demo.locator(".jupyter-matplotlib-canvas-div canvas").first
+    time.sleep(0.5)
+    png0 = canvas.screenshot()
+    demo.locator(".ik-play button").first.click()
+    poll(lambda: int(step.get_attribute("aria-valuenow")) >= 3,
+         what=f"{label}: Play moved the scrubber")
+    n = poll(lambda: changed_pixels(png0, canvas.screenshot()) > 50 or None,
+             what=f"{label}: Play changed the figure")
+    demo.locator(".ik-play button").nth(1).click()  # pause
+    return {"demo": label, "step": step.get_attribute("aria-valuenow"), "changed": n}
+
+
+def check_notebook(page, server: LabServer, notebook: str, names=None,
+                   shots: Path | None = None, live: bool = False) -> dict:
+    """Open, run all, no problems, then every demo answers its sliders.
+
+    ``names``: the slider to check each demo by (default: its first). With ``live``, also
+    move every slider, time the demos, drag the draggable ones and play every scrubber;
+    the kernel's log must stay free of stderr and errors throughout.
+    """
     lab_page = LabPage(page, server, notebook)
     lab_page.open()
+    watch_kernel_log(page)
     lab_page.run_all()
     problems = lab_page.problems()
     assert not problems, f"{notebook}:\n  " + "\n  ".join(problems)
     demos = lab_page.demo_outputs()
-    poll(lambda: demos.count(), what=f"{notebook}: a demo (.ik-readout) rendered")
     stem = Path(notebook).stem
-    moved = [check_demo(page, demos.nth(i), names, f"{stem} demo {i + 1}", shots)
-             for i in range(demos.count())]
+    found = {"moved": [], "latency": [], "drag": [], "play": []}
+    for i in range(demos.count()):
+        demo, label = demos.nth(i), f"{stem} demo {i + 1}"
+        found["moved"].append(check_demo(page, demo, names, label, shots))
+        if not live:
+            continue
+        found["latency"].append(time_demo(page, demo, label))
+        move_every_slider(page, demo, label)
+        if demo.locator(".ik-draggable").count():
+            found["drag"].append(check_drag(page, demo, label))
+        if demo.locator(".ik-play").count():
+            found["play"].append(check_play(page, demo, label))
     problems = lab_page.problems()  # e.g. a traceback from a slider's callback
     assert not problems, f"{notebook}, after moving the sliders:\n  " + "\n  ".join(problems)
-    return moved
+    log = kernel_log(page)
+    assert not log, f"{notebook}: the kernel logged:\n  " + "\n  ".join(log[:20])
+    return found
 
 
 @pytest.fixture(scope="module")
@@ -205,18 +306,34 @@ def page(lab_context):
     p.close()
 
 
-@pytest.mark.parametrize("notebook", list(CASES))
-def test_sliders_move_the_figure_and_readout(page, lab, notebook, tmp_path):
+@pytest.mark.parametrize("notebook", LECTURE)
+def test_notebook_runs_clean_and_every_demo_answers(page, lab, notebook, tmp_path, capsys):
+    """Run All, then every demo: each slider moves its readout, the first also its figure;
+    timed keydown -> readout/figure; drag and Play where the demo has them; no stderr,
+    no error, no kernel log anywhere."""
     shots = tmp_path / "screenshots"  # each demo before/after, and the page on failure
     shots.mkdir()
+    t = time.monotonic()
     with screenshots_on_failure(page, shots, Path(notebook).stem, lab):
-        moved = check_notebook(page, lab, notebook, CASES[notebook], shots)
-    assert moved and all(m["e_before"] != m["e_after"] for m in moved), moved
+        found = check_notebook(page, lab, notebook, shots=shots, live=True)
+    shutdown_kernels(lab)
+    assert all(m["e_before"] != m["e_after"] for m in found["moved"]), found["moved"]
+    with capsys.disabled():
+        print(f"\n{notebook}: {len(found['moved'])} demo(s), {time.monotonic() - t:.1f} s")
+        for row in found["latency"]:
+            print(f"  {row['demo']:<34} keydown->readout p50 {row['text_p50']:5.0f} "
+                  f"p95 {row['text_p95']:5.0f} ms | ->figure p50 {row['canvas_p50']:5.0f} "
+                  f"p95 {row['canvas_p95']:5.0f} ms")
+        for row in found["drag"]:
+            print(f"  {row['demo']:<34} drag {row['updates_per_s']:5.1f} updates/s, "
+                  f"catch-up {row['catch_up_ms']:.0f} ms")
+        for row in found["play"]:
+            print(f"  {row['demo']:<34} Play reached k = {row['step']}")
 
 
 def test_missing_widget_frontend_fails(browser, tmp_path):
     """Without @jupyter-widgets/jupyterlab-manager the same check fails, and says why."""
-    notebook = "01_forward_kinematics.ipynb"
+    notebook = next(nb for nb in LECTURE if nb.startswith("01"))
     server = LabServer(tmp_path / "lab", [NOTEBOOKS / notebook],
                        disabled_extensions=["@jupyter-widgets/jupyterlab-manager"])
     context = browser.new_context(viewport={"width": 1400, "height": 1000})
@@ -224,7 +341,7 @@ def test_missing_widget_frontend_fails(browser, tmp_path):
         with server:
             p = context.new_page()
             with pytest.raises(AssertionError, match=r"widget front end .* is missing"):
-                check_notebook(p, server, notebook, CASES[notebook])
+                check_notebook(p, server, notebook)
     finally:
         context.close()
 
@@ -291,3 +408,32 @@ def test_static_deck_offline_next_slide(browser, tmp_path):
             assert not errors, f"JavaScript errors: {errors}"
     finally:
         context.close()
+
+
+def test_no_slide_needs_scrolling_on_a_projector(browser, tmp_path, capsys):
+    """Every deck, every slide (all fragments shown): its content fits a 1280×720 viewport."""
+    from lecture_lib.course import slides
+
+    decks = slides.build([NOTEBOOKS / nb for nb in LECTURE], tmp_path / "slides")
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    page = context.new_page()
+    page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(
+        ("file:", "data:", "about:")) else r.abort())
+    too_tall, counted = [], 0
+    try:
+        for deck in decks:
+            with screenshots_on_failure(page, tmp_path / "screenshots", deck.stem):
+                page.goto(deck.as_uri())
+                page.wait_for_selector(".reveal.ready", timeout=TIMEOUT * 1000)
+                heights = slide_heights(page)
+            assert heights, f"{deck.name}: no slides measured"
+            counted += len(heights)
+            too_tall += [f"{deck.stem} slide {h['h'] + 1}.{h['v'] + 1} {h['title']!r}: "
+                         f"{h['content']:.0f} px > {h['viewport']} px"
+                         for h in heights if h["content"] > h["viewport"] + 1]
+    finally:
+        context.close()
+    with capsys.disabled():
+        print(f"\nslides: {counted} slides in {len(decks)} decks, {len(too_tall)} too tall "
+              "for 1280x720")
+    assert not too_tall, "slides that need scrolling at 1280x720:\n  " + "\n  ".join(too_tall)

@@ -9,29 +9,43 @@ full draw would give.
 import io
 
 import ipywidgets
+import matplotlib
 import numpy as np
 import pytest
-from ipympl.backend_nbagg import Canvas, FigureManager
 from PIL import Image
 
 import lecture_lib as ll
 from lecture_lib import widgets
 from lecture_lib.widgets.live import Blitter, artists_in
 
+# importing ipympl's backend makes it matplotlib's backend: demos built under it are live,
+# as in a notebook with %matplotlib widget; the other test modules keep Agg
+with matplotlib.rc_context():
+    from ipympl.backend_nbagg import Canvas
+matplotlib.use("Agg")
+
+
+@pytest.fixture
+def ipympl_backend():
+    matplotlib.use("module://ipympl.backend_nbagg")
+    yield
+    matplotlib.use("Agg")
+
+
 DEMOS = ["fk_demo", "jacobian_demo", "jacobian3d_demo", "ik_demo", "ik_methods_demo",
          "follow_demo", "secant_demo", "descent_demo", "velocity_demo"]
 
 
 def with_ipympl_canvas(demo):
-    """Give ``demo`` an ipympl canvas as a browser would see it; returns the sent images."""
-    canvas = Canvas(demo.fig)
-    FigureManager(canvas, 1)
+    """``demo``'s ipympl canvas, set up as a browser would see it; returns the sent images."""
+    canvas = demo.fig.canvas
+    assert isinstance(canvas, Canvas) and demo.blitter is not None
     canvas.syncing_data_url = False  # the front end is "there" ...
     canvas._image_mode = "diff"      # ... and asked for diff images
     sent = []
     canvas.send_binary = lambda data: sent.append(bytes(data))
-    canvas.draw_idle = canvas.draw  # the front end answers a draw request at once
-    demo.blitter = Blitter(demo.fig, artists_in(demo.artists))
+    # the front end answers a "draw" event at once with a draw request
+    canvas.draw_idle = lambda: canvas.handle_event({"type": "draw"})
     canvas.draw()
     return canvas, sent
 
@@ -46,7 +60,7 @@ def first_slider(demo):
 
 
 @pytest.mark.parametrize("name", DEMOS)
-def test_a_slider_move_is_blitted_and_shows_what_a_full_draw_shows(name):
+def test_a_slider_move_is_blitted_and_shows_what_a_full_draw_shows(name, ipympl_backend):
     demo = getattr(widgets, name)()
     canvas, sent = with_ipympl_canvas(demo)
     key, control = first_slider(demo)
@@ -64,19 +78,37 @@ def test_a_slider_move_is_blitted_and_shows_what_a_full_draw_shows(name):
 
 
 def test_changed_limits_fall_back_to_one_full_draw():
-    fig, ax = ll.plotting.new_figure()
-    canvas = Canvas(fig)
-    FigureManager(canvas, 1)
+    fig, ax = ll.plotting.new_figure()  # an Agg canvas: blits at once
     (line,) = ax.plot([0, 1], [0, 1])
     blitter = Blitter(fig, [line])
     assert blitter.refresh() == "draw"  # no background yet
-    canvas.draw()
+    fig.canvas.draw()
     line.set_ydata([1, 0])
     assert blitter.refresh() == "blit"
     ax.set_xlim(0, 5)  # what a much longer solve does to an error axis
     assert blitter.refresh() == "draw"
-    canvas.draw()
+    fig.canvas.draw()
     assert blitter.refresh() == "blit" and (blitter.blits, blitter.full_draws) == (2, 2)
+
+
+def test_a_web_canvas_draws_when_the_browser_asks_and_only_then(ipympl_backend):
+    demo = widgets.fk_demo()
+    canvas, blitter = demo.fig.canvas, demo.blitter
+    assert isinstance(canvas, Canvas) and blitter is not None
+    events = []
+    canvas.send_event = lambda kind, **kw: events.append(kind)
+    canvas.send_binary = lambda data: events.append("image")
+    canvas.syncing_data_url = False
+    canvas.handle_event({"type": "draw"})  # the browser's first request: a full draw
+    assert blitter.full_draws == 1 and events[-1] == "image"
+    demo.set(phi1=0.1)
+    demo.set(phi1=0.2)  # two moves before the browser asks: one frame, of the last
+    assert blitter.blits == 0 and events[-2:] == ["draw", "draw"]
+    canvas.handle_event({"type": "draw"})
+    assert blitter.blits == 1 and events[-1] == "image"
+    blitted = rgba(canvas)
+    canvas.draw()
+    np.testing.assert_array_equal(blitted, rgba(canvas))
 
 
 def test_blitting_can_be_turned_off(monkeypatch):
@@ -86,7 +118,7 @@ def test_blitting_can_be_turned_off(monkeypatch):
     assert widgets.live.blit_default() is True
 
 
-def test_still_image_includes_the_animated_artists():
+def test_still_image_includes_the_animated_artists(ipympl_backend):
     demo = widgets.fk_demo(ll.planar_arm([1.0, 1.0]), phi=[0.0, 0.0])
     with_ipympl_canvas(demo)
     assert demo.artists["chain"]["links"].get_animated()
@@ -199,3 +231,58 @@ def test_methods_demo_warm_starts_while_dragging_only():
     demo.goal_drag.release()
     demo.set(goal_x=1.02)
     assert demo.state["warm"] is False and "dragging" not in demo.readout.value
+
+
+class ManualTimer:
+    """A canvas timer that fires when the test says (as the kernel's loop would)."""
+
+    def __init__(self):
+        self.callbacks, self.started, self.single_shot = [], 0, False
+
+    def add_callback(self, fn):
+        self.callbacks.append(fn)
+
+    def start(self):
+        self.started += 1
+
+    def fire(self):
+        for fn in self.callbacks:
+            fn()
+
+
+def test_a_backlog_of_mouse_moves_collapses_into_one_update():
+    timer = ManualTimer()
+
+    class Canvas_:
+        def new_timer(self, interval):
+            return timer
+
+    seen = []
+    latest = widgets.live.LatestOnly(Canvas_(), lambda x, y: seen.append((x, y)))
+    for i in range(5):  # five moves arrive while the kernel is busy
+        latest(float(i), 0.0)
+    assert seen == [] and timer.started == 1 and timer.single_shot
+    timer.fire()
+    assert seen == [(4.0, 0.0)] and (latest.calls, latest.runs) == (5, 1)
+    timer.fire()  # nothing new: nothing runs
+    latest(9.0, 1.0)
+    timer.fire()
+    assert seen == [(4.0, 0.0), (9.0, 1.0)] and timer.started == 2
+
+
+def test_release_applies_the_last_position(ipympl_backend):
+    from matplotlib.backend_bases import MouseEvent
+
+    demo = widgets.ik_demo()
+    assert "ik-draggable" in demo.fig.canvas._dom_classes
+    ax = demo.fig.axes[0]
+    demo.fig.canvas.draw()
+    press = ax.transData.transform((0.4, 0.9))
+    MouseEvent("button_press_event", demo.fig.canvas, *press, button=1)._process()
+    end = ax.transData.transform((0.7, 0.8))
+    # the move is deferred (no kernel loop here to fire the timer) ...
+    MouseEvent("motion_notify_event", demo.fig.canvas, *end, button=1)._process()
+    assert np.allclose(demo.state["goal"], [0.4, 0.9], atol=0.011)
+    # ... and the release puts the goal where the mouse let go
+    MouseEvent("button_release_event", demo.fig.canvas, *end, button=1)._process()
+    assert np.allclose(demo.state["goal"], [0.7, 0.8], atol=0.011)

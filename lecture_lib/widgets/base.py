@@ -114,19 +114,25 @@ def matrix_html(name: str, A: ArrayLike, digits: int = 3) -> str:
     return f"<pre>{name} = " + f"\n{pad}".join(rows) + "</pre>"
 
 
-def iteration_axis_end(iterations: int) -> float:
+def iteration_axis_end(iterations: int, current: float | None = None, step: int = 10
+                       ) -> float:
     """The right end of an error-per-iteration axis that shows ``iterations``: the next
-    multiple of 10 (of 50 past 100), plus half a step of margin.
+    multiple of ``step`` (of 50 past 100), plus half an iteration of margin.
 
-    Rounded so that most moves of a goal keep the axis as it is: then only the curves are
-    redrawn (blitted), not the whole figure.
+    With ``current`` (the axis' right end now), the axis is kept while it shows
+    ``iterations`` and is less than five times as long: then most moves of a goal
+    keep the axis as it is, and only the curves are redrawn (blitted), not the figure.
 
     Examples
     --------
     >>> iteration_axis_end(4), iteration_axis_end(25), iteration_axis_end(130)
     (10.5, 30.5, 150.5)
+    >>> iteration_axis_end(12, current=30.5), iteration_axis_end(5, current=30.5)
+    (30.5, 10.5)
     """
-    step = 10 if iterations <= 100 else 50
+    if current is not None and iterations <= current < 5 * max(iterations, 1) + 0.5:
+        return float(current)
+    step = step if iterations <= 100 else max(step, 50)
     return float(max(step, -(-int(iterations) // step) * step)) + 0.5
 
 

@@ -86,7 +86,14 @@ class Blitter:
         self._key: tuple[Any, ...] | None = None
         self.full_draws = 0
         self.blits = 0
-        fig.canvas.mpl_connect("draw_event", self._on_draw)
+        canvas = fig.canvas
+        canvas.mpl_connect("draw_event", self._on_draw)
+        # a web canvas (ipympl, webagg): the browser asks for each frame when it has shown
+        # the last one, so frames never queue up (and none is dropped, which would leave
+        # ghosts: the browser adds each frame to the last as a difference image)
+        self._web = callable(getattr(canvas, "handle_draw", None))
+        if self._web:
+            canvas.handle_draw = self._on_draw_request  # type: ignore[attr-defined]
 
     def _layout_key(self) -> tuple[Any, ...]:
         """What the background depends on: size, dpi, every axes' limits and 3-D view."""
@@ -114,18 +121,40 @@ class Blitter:
             else:
                 self.fig.draw_artist(artist)
 
-    def refresh(self) -> str:
-        """Show the artists as they are now: ``"blit"``, or ``"draw"`` (a full draw is
-        requested: no background yet, or the limits, size or dpi changed)."""
+    def _can_blit(self) -> bool:
+        return self.background is not None and self._key == self._layout_key()
+
+    def _blit(self) -> None:
         canvas = self.fig.canvas
-        if self.background is None or self._key != self._layout_key():
-            self.full_draws += 1
-            canvas.draw_idle()
-            return "draw"
         canvas.restore_region(self.background)  # type: ignore[attr-defined]
         self._draw_artists()
         canvas.blit(self.fig.bbox)
         self.blits += 1
+
+    def _on_draw_request(self, event: Any) -> None:
+        """The browser asks for a frame: blit if the background still holds, else draw."""
+        if self._can_blit():
+            self._blit()
+        else:
+            self.full_draws += 1
+            self.fig.canvas.draw()
+
+    def refresh(self) -> str:
+        """Show the artists as they are now.
+
+        Returns ``"requested"`` on a web canvas (the browser asks for the frame, then it is
+        blitted or drawn), ``"blit"``, or ``"draw"`` (a full draw is requested: no
+        background yet, or the limits, size or dpi changed).
+        """
+        canvas = self.fig.canvas
+        if self._web:
+            canvas.draw_idle()  # sends "draw": the browser answers with a request
+            return "requested"
+        if not self._can_blit():
+            self.full_draws += 1
+            canvas.draw_idle()
+            return "draw"
+        self._blit()
         return "blit"
 
 
@@ -201,13 +230,47 @@ def save_gif(demo: Any, path: str | os.PathLike[str], control: str = "step",
     return path
 
 
+class LatestOnly:
+    """Call ``fn`` with the latest arguments only, once the kernel is free.
+
+    On a web canvas (ipympl) mouse events can arrive faster than a demo solves and draws;
+    handled one by one they queue up and the arm trails behind the hand. Each call here
+    only stores its arguments and starts a one-shot timer of the canvas (it fires when
+    the kernel's event loop is free): the timer calls ``fn`` once, with the last
+    arguments, so a backlog collapses into one update.
+    """
+
+    def __init__(self, canvas: Any, fn: Callable[..., Any]) -> None:
+        self._fn = fn
+        self._pending: tuple[Any, ...] | None = None
+        self._timer = canvas.new_timer(interval=1)
+        self._timer.single_shot = True
+        self._timer.add_callback(self._fire)
+        self.calls = 0
+        self.runs = 0
+
+    def __call__(self, *args: Any) -> None:
+        self.calls += 1
+        scheduled = self._pending is not None
+        self._pending = args
+        if not scheduled:
+            self._timer.start()
+
+    def _fire(self) -> None:
+        args, self._pending = self._pending, None
+        if args is not None:
+            self.runs += 1
+            self._fn(*args)
+
+
 class GoalDrag:
     """Mouse press and drag on ``ax`` set the goal sliders ``x`` and ``y``.
 
     A press inside ``ax`` moves the goal there; moving with the button held drags it.
     Values are clipped to the sliders' ranges; the sliders then drive the demo as if moved
     by hand (a warm start, where the demo solves from its last pose). ``press`` and
-    ``drag`` take data coordinates, for tests without a mouse.
+    ``drag`` take data coordinates, for tests without a mouse. An ipympl canvas gets the
+    CSS class ``ik-draggable``.
 
     Parameters
     ----------
@@ -224,6 +287,12 @@ class GoalDrag:
         self.warm = False  # True while the mouse drags (not on the press itself)
         self.moves = 0
         canvas = ax.figure.canvas
+        if hasattr(canvas, "add_class"):  # an ipympl widget: a browser test can find it
+            canvas.add_class("ik-draggable")
+        # on a web canvas, a drag keeps only the newest mouse position while the kernel works
+        self._motion: Callable[[float, float], Any] = (
+            LatestOnly(canvas, self._drag_if_dragging) if hasattr(canvas, "add_class")
+            else self._drag_if_dragging)
         canvas.mpl_connect("button_press_event", self._on_press)
         canvas.mpl_connect("motion_notify_event", self._on_motion)
         canvas.mpl_connect("button_release_event", self._on_release)
@@ -256,9 +325,15 @@ class GoalDrag:
         if event.inaxes is self.ax and event.button == 1 and event.xdata is not None:
             self.press(event.xdata, event.ydata)
 
+    def _drag_if_dragging(self, x: float, y: float) -> None:
+        if self.dragging:
+            self.drag(x, y)
+
     def _on_motion(self, event: Any) -> None:
         if self.dragging and event.inaxes is self.ax and event.xdata is not None:
-            self.drag(event.xdata, event.ydata)
+            self._motion(event.xdata, event.ydata)
 
     def _on_release(self, event: Any) -> None:
+        if self.dragging and event.inaxes is self.ax and event.xdata is not None:
+            self.drag(event.xdata, event.ydata)  # the last position, even if a move was dropped
         self.release()

@@ -163,7 +163,7 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
         errors = np.abs(goal - r.fs)
         plotting.update_convergence({"errors": artists["errors"]}, errors[: k + 1], floor=1e-17)
         plotting.update_points(artists["error_now"], [k, max(errors[k], 1e-17)])
-        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations))
+        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations, ax_err.get_xlim()[1]))
         return (f"step {k} of {r.iterations}: x<sub>{k}</sub> = {r.xs[k]:.6f}, "
                 f"f(x<sub>{k}</sub>) = {r.fs[k]:.6f}, |g − f| = {errors[k]:.2e}"
                 f"<br>status: <b>{r.status}</b> after {r.iterations} iterations, "

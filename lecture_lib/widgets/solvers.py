@@ -164,7 +164,7 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
         errors = np.maximum(r.errors, 1e-16)
         plotting.update_convergence(curves, errors)
         plotting.update_points(artists["current"], [k, errors[k]])
-        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations))
+        ax_err.set_xlim(-0.5, iteration_axis_end(r.iterations, ax_err.get_xlim()[1]))
         return (f"<code>{r.method}: status = {r.status}, iterations = {r.iterations}, "
                 f"best error = {r.error:.2e}</code><br>"
                 f"<code>iteration k = {k}: Φ = {vector_text(phi)}, e = {vector_text(e)}, "
@@ -255,7 +255,8 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
             plotting.update_chain(arms[m], arm, r.phi)
         plotting.update_convergence(curves, {m: r.errors for m, r in results.items()})
         longest = max(r.iterations for r in results.values())
-        ax_err.set_xlim(-0.5, iteration_axis_end(longest))
+        # steps of 50: the transpose method's count jumps about from goal to goal
+        ax_err.set_xlim(-0.5, iteration_axis_end(longest, ax_err.get_xlim()[1], step=50))
         rows = "".join(
             f"<tr><td style='color:{to_hex(plotting.METHOD_COLORS[m])}'><b>{m}</b></td>"
             f"<td>{r.status}</td><td>{r.iterations}</td><td>{r.error:.1e}</td></tr>"
