@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numbers
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, TypeAlias, TypeVar
 
 import numpy as np
@@ -42,7 +42,17 @@ def as_float(name: str, value: object, *, positive: bool = False,
 def _float_array(name: str, value: object, what: str) -> FloatArray:
     _reject_complex(name, value)
     try:
-        return np.array(value, dtype=float)
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be {what} of numbers, got {value!r}") from None
+    kind = raw.dtype.kind
+    if kind in "USV" or (kind == "O" and any(isinstance(v, (str, bytes, complex))
+                                             for v in raw.flat)):
+        raise TypeError(f"{name} must be {what} of numbers (not text), got {value!r}")
+    if kind == "c":
+        raise TypeError(f"{name} must be real, got a complex value: {value!r}")
+    try:
+        return np.array(raw, dtype=float)
     except OverflowError:
         raise ValueError(f"{name} must be finite, got a value too large for a float") from None
     except (TypeError, ValueError):
@@ -71,6 +81,17 @@ def function_values(name: str, value: object) -> FloatArray:
                          f"float") from None
     except (TypeError, ValueError):
         raise TypeError(f"{name} must return real numbers, got {value!r}") from None
+
+
+def call_function(name: str, f: Callable[[Any], object], x: object, where: str) -> FloatArray:
+    """``f(x)`` through :func:`function_values`; an OverflowError inside ``f`` (Python's
+    floats raise one where numpy's give inf) is a ValueError naming ``name`` and ``where``."""
+    try:
+        out = f(x)
+    except OverflowError:
+        raise ValueError(f"{name} overflows near {where}: its values are too large for a "
+                         f"float there") from None
+    return function_values(name, out)
 
 
 def as_vector(name: str, value: object, size: int | None = None) -> FloatArray:

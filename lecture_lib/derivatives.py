@@ -20,10 +20,9 @@ from ._validation import (
     as_array,
     as_float,
     as_stack,
-    as_vector,
+    call_function,
     check_callable,
     check_choice,
-    function_values,
 )
 
 METHODS = ("forward", "backward", "central")
@@ -61,7 +60,7 @@ def _difference(f: Callable[[float], float], x: float, h: float, method: str) ->
 
 def _quotient(f: Callable[[float], float], x: float, h: float, method: str) -> FloatArray:
     def val(t: float) -> FloatArray:
-        return function_values("f", f(t))
+        return call_function("f", f, t, f"x = {x} (with h = {h})")
 
     if method == "forward":
         return (val(x + h) - val(x)) / h
@@ -148,7 +147,10 @@ def numerical_jacobian(
     """
     check_callable("f", f)
     check_choice("method", method, METHODS)
-    x = as_vector("x", x if np.ndim(x) else [x])
+    x = as_stack("x", x, ())
+    if x.ndim > 1:
+        raise ValueError(f"x must be a number or have shape (M,), got shape {x.shape}")
+    x = x.reshape(-1)
     hs = default_step(x, method) if h is None else np.full(x.shape, as_float("h", h, positive=True))
     with np.errstate(all="ignore"):
         return _jacobian_columns(f, x, hs, method)
@@ -157,12 +159,13 @@ def numerical_jacobian(
 def _jacobian_columns(
     f: Callable[[FloatArray], ArrayLike], x: FloatArray, hs: FloatArray, method: str
 ) -> FloatArray:
-    f0 = np.atleast_1d(function_values("f", f(x)))
+    where = f"x = {x.tolist()}"
+    f0 = np.atleast_1d(call_function("f", f, x, where))
     if f0.ndim != 1:
         raise ValueError(f"f must return a vector, got an array of shape {f0.shape}")
 
     def val(t: FloatArray) -> FloatArray:
-        out = np.atleast_1d(function_values("f", f(t)))
+        out = np.atleast_1d(call_function("f", f, t, where))
         if out.shape != f0.shape:
             raise ValueError(f"f must return the same shape at every x: {f0.shape} at x, "
                              f"{out.shape} at x = {t.tolist()}")

@@ -140,9 +140,16 @@ def gradient_descent(
     max_iter = check_max_iter(max_iter)
     patience = check_max_iter(patience, "patience")
 
-    def value(x: float) -> float:
+    def value(x: float, start: bool = False) -> float:
         with np.errstate(all="ignore"):  # non-finite values end the descent as "stalled"
-            fx = function_values("f", f(x))
+            try:
+                out = f(x)
+            except OverflowError:  # Python's floats raise where numpy's give inf
+                if start:
+                    raise ValueError(f"f(x0) must be finite, but f overflows at x0 = {x}"
+                                     ) from None
+                return float("nan")
+            fx = function_values("f", out)
         if fx.ndim != 0:
             raise ValueError(f"f must return a scalar, got an array of shape {fx.shape}")
         return float(fx)
@@ -154,12 +161,15 @@ def gradient_descent(
             except ValueError:
                 return float("nan")
         with np.errstate(all="ignore"):
-            s = function_values("dfdx", dfdx(x))
+            try:
+                s = function_values("dfdx", dfdx(x))
+            except OverflowError:
+                return float("nan")
         if s.ndim != 0:
             raise ValueError(f"dfdx must return a scalar, got an array of shape {s.shape}")
         return float(s)
 
-    f_i = value(x)
+    f_i = value(x, start=True)
     if not np.isfinite(f_i):
         raise ValueError(f"f(x0) must be finite, got {f_i} at x0 = {x}")
     if not np.isfinite(g - f_i):

@@ -266,7 +266,8 @@ def goal_frame(position: ArrayLike, rpy: ArrayLike | None = None,
         if not isinstance(axis_angle, (tuple, list)) or len(axis_angle) != 2:
             raise TypeError(f"axis_angle must be a pair (axis, angle), got {axis_angle!r}")
         axis, angle = axis_angle
-        T[:3, :3] = _axis_rotation(axis, angle)[:3, :3]
+        T[:3, :3] = _axis_rotation(unit_vector("axis_angle's axis", axis),
+                                   as_float("axis_angle's angle", angle))[:3, :3]
     elif rotation is not None:
         T[:3, :3] = as_rotation("rotation", rotation)
     return T
