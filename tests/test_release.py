@@ -7,8 +7,17 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from lecture_lib.course.release import (autograder, leaks, main, release, secrets_of, strip_source,
-                                        student_kit, student_version, to_text)
+from lecture_lib.course.release import (
+    autograder,
+    leaks,
+    main,
+    release,
+    secrets_of,
+    strip_source,
+    student_kit,
+    student_version,
+    to_text,
+)
 from lecture_lib.grading import EXERCISES, get_task
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -172,7 +172,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not paths:
         print("ik-grade: no notebooks found in " + " ".join(args.submissions), file=sys.stderr)
         return 2
-    print(f"ik-grade: isolation: {describe_platform()}", file=sys.stderr)
+    print(f"ik-grade: isolation: {describe_platform(not args.no_sandbox)}", file=sys.stderr)
     start = time.perf_counter()
     options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise,
                       sandbox=not args.no_sandbox)

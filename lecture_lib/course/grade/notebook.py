@@ -387,8 +387,10 @@ def grade_notebook(path: Path | str, ctx: Context, exercise: str | None = None) 
 
 
 
-def describe_platform() -> str:
+def describe_platform(sandbox: bool = True) -> str:
     """One line on what isolation this platform and user allow."""
+    if not sandbox:
+        return "--no-sandbox: kernels run as this user, without namespaces or jail"
     if not sys.platform.startswith("linux"):
         return ("not Linux: no namespaces, no /proc sweep, no subreaper; kernels run as this "
                 "user with rlimits only")
