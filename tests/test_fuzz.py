@@ -796,6 +796,10 @@ REPRODUCTIONS = {
     "huge-n: sample_phi(rng, 10**400)": (
         "sample_phi", lambda: ll.planar_arm([1.0]).sample_phi(np.random.default_rng(0), 10**400),
         ("n",), True),
+    "numjac-names: Chain.numerical_jacobian at a pose whose FK overflows": (
+        "numerical_jacobian_chain",
+        lambda: ll.Chain([ll.Slider(axis=(1, 0, 0)), ll.Slider(axis=(1, 0, 0))])
+        .numerical_jacobian([1e308, 1e308]), ("phi",), False),
     "negative-atol: within_limits(phi, atol=-1)": (
         "within_limits", lambda: ll.planar_arm([1.0, 1.0]).within_limits([0.0, 0.0], atol=-1.0),
         ("atol",), True),
