@@ -46,6 +46,10 @@ _MS_RDONLY, _MS_NOSUID, _MS_NODEV, _MS_REMOUNT = 1, 2, 4, 32
 _MS_BIND, _MS_REC, _MS_PRIVATE = 0x1000, 0x4000, 0x40000
 
 
+#: Parts of the library a grading kernel does not load (a cell that uses them fails).
+_NOT_LOADED = ("course", "grade", "release", "slides", "plotting", "widgets")
+
+
 class _Timeout(BaseException):
     """The time of one call ran out (a BaseException, past a student's ``except Exception``)."""
 
@@ -158,6 +162,9 @@ def _drop(uid: int, gid: int) -> None:
 
 def _import_everything(exercise: str) -> dict[str, Any]:
     """The library and what a notebook imports, loaded while the files are still visible."""
+    import importlib
+    import pkgutil
+
     import numpy as np
 
     import lecture_lib
@@ -166,12 +173,27 @@ def _import_everything(exercise: str) -> dict[str, Any]:
 
     from . import references
 
-    for name in ("lecture_lib.plotting", "lecture_lib.widgets",
-                 "IPython.core.inputtransformer2"):
-        try:  # optional: a submission may draw; if they are missing, only its cell fails
-            __import__(name)
-        except Exception:
-            pass
+    # every module of the library but the drawing ones (matplotlib costs seconds): after the
+    # jail its files are out of reach (a fresh copy of them would hold the answers again), so
+    # what a submission can use is what is loaded here, and what is removed below is all
+    skipped = tuple(f"lecture_lib.{n}" for n in _NOT_LOADED)
+
+    def load(path: Any, prefix: str) -> None:
+        for found in pkgutil.iter_modules(path, prefix):
+            if found.name.startswith(skipped):
+                continue
+            try:
+                module = importlib.import_module(found.name)
+            except Exception:  # an optional part that misses a package: its cells fail
+                continue
+            if found.ispkg:
+                load(module.__path__, found.name + ".")
+
+    load(lecture_lib.__path__, "lecture_lib.")
+    try:
+        import IPython.core.inputtransformer2  # noqa: F401
+    except Exception:  # no IPython: %magics stay syntax errors
+        pass
     references.remove_references(exercise)
 
     def check(name: object, func: object = None, **_: object) -> None:
