@@ -376,6 +376,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="50 goals, batches up to 2000")
     parser.add_argument("--no-notebooks", action="store_true", help="skip the notebook timings")
+    parser.add_argument("--latency", action="store_true",
+                        help="also the demos' latency in the kernel and the browser "
+                             "(benchmarks/latency.py)")
     args = parser.parse_args(argv)
     n_goals = 50 if args.quick else 200
     sizes = (200, 2000) if args.quick else (200, 10_000)
@@ -389,6 +392,10 @@ def main(argv=None):
     widget_latency()
     if not args.no_notebooks:
         notebook_times()
+    if args.latency:
+        import latency
+
+        latency.main(["--quick"] if args.quick else [])
 
 
 if __name__ == "__main__":

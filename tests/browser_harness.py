@@ -492,6 +492,8 @@ def shutdown_kernels(server: LabServer) -> None:
 
 # Slides: how tall each slide's content is, against the viewport -------------------------
 _JS_SLIDE_HEIGHTS = """async () => {
+  // nbconvert's decks load reveal.js through require.js: no global Reveal
+  const Reveal = window.Reveal || window.require('reveal.js/dist/reveal.js');
   const slides = Reveal.getSlides();
   const out = [];
   for (const s of slides) {

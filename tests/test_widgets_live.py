@@ -286,3 +286,12 @@ def test_release_applies_the_last_position(ipympl_backend):
     # ... and the release puts the goal where the mouse let go
     MouseEvent("button_release_event", demo.fig.canvas, *end, button=1)._process()
     assert np.allclose(demo.state["goal"], [0.7, 0.8], atol=0.011)
+
+
+def test_the_descent_scrubber_spans_the_iterations_so_play_has_no_dead_frames():
+    demo = widgets.descent_demo()
+    r = demo.state["result"]
+    assert demo.controls["step"].max == r.iterations == demo.state["k"]
+    demo.set(x0=0.0)  # the lecture's stuck start: it runs to max_iter
+    assert demo.controls["step"].max == demo.state["result"].iterations
+    assert demo.controls["step"].value == demo.state["k"]  # was at the end: follows

@@ -119,7 +119,9 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
     y_range : tuple of float
         The plotted f range.
     max_iter, tol : int, float
-        Passed to :func:`~lecture_lib.gradient_descent`; ``step`` runs from 0 to ``max_iter``.
+        Passed to :func:`~lecture_lib.gradient_descent`; ``step`` runs from 0 to the
+        iterations of the current descent (at most ``max_iter``; at its right end it follows
+        the last iteration), and its Play button (``demo.plays["step"]``) animates them.
 
     Returns
     -------
@@ -158,7 +160,13 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
 
     def update(x0: float, goal: float, beta: float, step: int) -> View:
         r = descend(x0, goal, beta)
-        k = plotting.update_descent_path(path, r, step)
+        scrubber = controls["step"]
+        if scrubber.max != r.iterations:  # its range is the iterations (Play runs over it)
+            follow = scrubber.value >= scrubber.max  # at the end: stay at the end
+            scrubber.max = max(r.iterations, 1)  # moves its value too: the Demo runs again
+            if follow:
+                scrubber.value = scrubber.max
+        k = plotting.update_descent_path(path, r, min(step, r.iterations))
         plotting.update_goal(artists["goal"], goal)
         errors = np.abs(goal - r.fs)
         plotting.update_convergence({"errors": artists["errors"]}, errors[: k + 1], floor=1e-17)
