@@ -4,7 +4,10 @@
 - ``lecture_lib.course.release``: the student notebooks from the instructor sources
   (``ik-release``);
 - ``lecture_lib.course.slides``: offline reveal.js decks of the notebooks (``ik-slides``);
-- ``lecture_lib.course.harness``: what the autograder runs inside a submission's kernel.
+- ``lecture_lib.course.harness``: what the autograder runs inside a submission's kernel
+  (a jailed, unprivileged process that only answers the grader's requests);
+- ``lecture_lib.course.references``: the library's own answers, per exercise, that a
+  grading kernel loses, and the static check that names them in a student's function.
 
 They need the ``course`` extra (nbformat, nbclient, nbconvert, ...): ``pip install
 "ik-course[course]"``. They find the course's folders from their command-line options or
