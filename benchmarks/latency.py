@@ -15,8 +15,9 @@ background):
 2. **Browser**: JupyterLab in headless Chromium; per demo, ArrowRight on its first slider,
    timed in the page from keydown to changed readout text and to changed canvas pixels
    (p50/p95 over the presses); demos with a draggable goal are dragged for 1.5 s (updates
-   per second, and how long after the last mouse move the figure settles). Transfer and
-   paint are what the browser time leaves after the kernel's share.
+   per second, and how long after the last mouse move the figure settles). "Frame in the
+   page" is keydown to the arrival of the frame's PNG (kernel + transfer); the rest of the
+   figure time is the browser decoding and painting it.
 
 Targets (issue 14): figure p95 <= 50 ms for the 2-D demos, <= 100 ms in 3-D, readout
 <= 35 ms, drag >= 30 updates/s. The machine is shared: run it on a quiet machine, and read
@@ -167,10 +168,12 @@ def browser_share(notebooks, presses: int, drag: bool) -> list[dict]:
 
 
 def print_row(row: dict) -> None:
-    text, canvas = row["text"], row["canvas"]
+    text, canvas, frame_in = row["text"], row["canvas"], row.get("frame_in", [])
     line = (f"  {Path(row['notebook']).stem[:28]:<28} demo {row['demo']} {row['mode']:<7} "
             f"readout {p(text, 50):5.0f} / {p(text, 95):5.0f}   figure {p(canvas, 50):5.0f} / "
-            f"{p(canvas, 95):5.0f}   (n = {len(canvas)}, missed {row['missed']})")
+            f"{p(canvas, 95):5.0f}   (frame in the page at {p(frame_in, 50):4.0f}: decode + "
+            f"paint {p(canvas, 50) - p(frame_in, 50):4.0f})   n = {len(canvas)}, "
+            f"missed {row['missed']}")
     if "drag" in row:
         d = row["drag"]
         line += (f"   drag {d['updates_per_s']:4.1f}/s, settles "

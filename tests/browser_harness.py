@@ -346,11 +346,20 @@ _JS_PROBE = """(demo) => {
   const checksum = () => {
     const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
     let s = 0;
-    for (let i = 0; i < d.length; i += 4) s = (s * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) | 0;
+    for (let i = 0; i < d.length; i += 8) s = (s * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) | 0;
     return s;
   };
   const p = {t0: null, canvasAt: null, textAt: null, frames: [], sum: checksum(),
              changedFrames: [], checksum};
+  // ipympl turns each frame it receives into a blob URL: when frames arrive from the kernel
+  if (!window.__ikBlobTimes) {
+    window.__ikBlobTimes = [];
+    const create = URL.createObjectURL;
+    URL.createObjectURL = function (blob) {
+      if (blob && blob.type === 'image/png') window.__ikBlobTimes.push(performance.now());
+      return create.call(URL, blob);
+    };
+  }
   const draw = ctx.drawImage;
   ctx.drawImage = function (...args) {
     draw.apply(this, args);
@@ -386,9 +395,11 @@ def arm_probe(demo) -> None:
 
 
 def probe_result(demo) -> dict:
-    return demo.evaluate("d => { const p = d.__ikProbe; return {t0: p.t0, canvas: p.canvasAt "
-                         "=== null ? null : p.canvasAt - p.t0, text: p.textAt === null ? null "
-                         ": p.textAt - p.t0, frames: p.frames.length, "
+    return demo.evaluate("d => { const p = d.__ikProbe; const b = p.t0 === null ? undefined : "
+                         "window.__ikBlobTimes.find(t => t >= p.t0); return {t0: p.t0, "
+                         "canvas: p.canvasAt === null ? null : p.canvasAt - p.t0, text: "
+                         "p.textAt === null ? null : p.textAt - p.t0, frame_in: b === undefined "
+                         "? null : b - p.t0, frames: p.frames.length, "
                          "changed: p.changedFrames.slice(-400), now: performance.now()}; }")
 
 
@@ -418,13 +429,15 @@ def measure_key_latency(page, demo, handle, presses: int, key: str = "ArrowRight
     """Press ``key`` on a slider ``presses`` times, one at a time; per press the ms from
     keydown to changed readout text and to changed canvas pixels (both timed in the page).
 
-    Returns ``{"text": [...], "canvas": [...], "missed": n}`` (``missed``: presses after
-    which either did not change within ``timeout``).
+    Returns ``{"text": [...], "canvas": [...], "frame_in": [...], "missed": n}``:
+    ``frame_in`` is keydown to the arrival of the frame's PNG in the page (the kernel and
+    the transfer; ``canvas`` minus it is the browser's decode and paint); ``missed``:
+    presses after which readout or canvas did not change within ``timeout``.
     """
     if not install_probe(demo):
         raise AssertionError("no ipympl canvas and readout to time in this demo")
     handle.focus()
-    text, canvas, missed = [], [], 0
+    text, canvas, frame_in, missed = [], [], [], 0
     for _ in range(presses):
         wait_quiet(demo)
         arm_probe(demo)
@@ -440,7 +453,9 @@ def measure_key_latency(page, demo, handle, presses: int, key: str = "ArrowRight
             continue
         text.append(r["text"])
         canvas.append(r["canvas"])
-    return {"text": text, "canvas": canvas, "missed": missed}
+        if r["frame_in"] is not None and r["frame_in"] <= r["canvas"]:
+            frame_in.append(r["frame_in"])
+    return {"text": text, "canvas": canvas, "frame_in": frame_in, "missed": missed}
 
 
 def measure_drag(page, demo, start: tuple[float, float], end: tuple[float, float],

@@ -91,10 +91,27 @@ def test_changed_limits_fall_back_to_one_full_draw():
     assert blitter.refresh() == "blit" and (blitter.blits, blitter.full_draws) == (2, 2)
 
 
+def test_a_lone_move_on_an_idle_web_canvas_is_sent_at_once(ipympl_backend):
+    demo = widgets.fk_demo()
+    canvas, blitter = demo.fig.canvas, demo.blitter
+    events = []
+    canvas.send_event = lambda kind, **kw: events.append(kind)
+    canvas.send_binary = lambda data: events.append("image")
+    canvas.syncing_data_url = False
+    canvas.handle_event({"type": "draw"})
+    blitter.direct_gap = 0.0  # as if the last frame went out long ago
+    demo.set(phi1=0.1)
+    assert events[-1] == "image" and "draw" not in events and blitter.blits == 1
+    blitter.direct_gap = float("inf")  # right after a frame: ask the browser first
+    demo.set(phi1=0.2)
+    assert events[-1] == "draw" and blitter.blits == 1
+
+
 def test_a_web_canvas_draws_when_the_browser_asks_and_only_then(ipympl_backend):
     demo = widgets.fk_demo()
     canvas, blitter = demo.fig.canvas, demo.blitter
     assert isinstance(canvas, Canvas) and blitter is not None
+    blitter.direct_gap = float("inf")  # moves in quick succession: the browser asks
     events = []
     canvas.send_event = lambda kind, **kw: events.append(kind)
     canvas.send_binary = lambda data: events.append("image")
@@ -295,3 +312,20 @@ def test_the_descent_scrubber_spans_the_iterations_so_play_has_no_dead_frames():
     demo.set(x0=0.0)  # the lecture's stuck start: it runs to max_iter
     assert demo.controls["step"].max == demo.state["result"].iterations
     assert demo.controls["step"].value == demo.state["k"]  # was at the end: follows
+
+
+def test_a_full_frame_follows_a_burst(ipympl_backend):
+    demo = widgets.fk_demo()
+    canvas, blitter = demo.fig.canvas, demo.blitter
+    modes = []
+    canvas.send_event = lambda kind, **kw: None
+    canvas.send_binary = lambda data: modes.append(canvas._current_image_mode)
+    canvas.syncing_data_url = False
+    canvas.handle_event({"type": "draw"})
+    canvas.draw_idle = lambda: canvas.handle_event({"type": "draw"})  # the browser asks
+    canvas._image_mode = "diff"
+    demo.set(phi1=0.1)
+    assert modes[-1] == "diff"
+    blitter._last_sent -= 1.0  # the burst is over ...
+    blitter._on_heal()  # ... when the heal timer fires: one full frame
+    assert modes[-1] == "full" and blitter.blits == 2

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import time
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -75,7 +76,19 @@ class Blitter:
     ----------
     full_draws, blits : int
         How many refreshes needed a full draw and how many were blitted.
+    direct_gap : float
+        On a web canvas, a frame goes out at once when nothing was sent for this many
+        seconds (the browser has shown the last frame: a single key press is not kept
+        waiting for a round trip); sooner, the browser asks for it when it is ready.
+    heal_after : float
+        On a web canvas, this many seconds after the last frame of a burst, one full
+        frame follows. The browser paints each frame as a difference over the last one
+        and drops a frame that arrives before the previous one has loaded; a full frame
+        repairs what a dropped one would leave behind.
     """
+
+    direct_gap = 0.25
+    heal_after = 0.5
 
     def __init__(self, fig: Figure, artists: Iterable[Artist]) -> None:
         self.fig = fig
@@ -86,14 +99,19 @@ class Blitter:
         self._key: tuple[Any, ...] | None = None
         self.full_draws = 0
         self.blits = 0
+        self._last_sent = -float("inf")  # time.monotonic() of the last frame or request
         canvas = fig.canvas
         canvas.mpl_connect("draw_event", self._on_draw)
         # a web canvas (ipympl, webagg): the browser asks for each frame when it has shown
         # the last one, so frames never queue up (and none is dropped, which would leave
         # ghosts: the browser adds each frame to the last as a difference image)
         self._web = callable(getattr(canvas, "handle_draw", None))
+        self._heal: Any = None
         if self._web:
             canvas.handle_draw = self._on_draw_request  # type: ignore[attr-defined]
+            self._heal = canvas.new_timer(interval=int(1000 * self.heal_after))
+            self._heal.single_shot = True
+            self._heal.add_callback(self._on_heal)
 
     def _layout_key(self) -> tuple[Any, ...]:
         """What the background depends on: size, dpi, every axes' limits and 3-D view."""
@@ -130,6 +148,18 @@ class Blitter:
         self._draw_artists()
         canvas.blit(self.fig.bbox)
         self.blits += 1
+        self._sent()
+
+    def _sent(self) -> None:
+        self._last_sent = time.monotonic()
+        if self._heal is not None:
+            self._heal.stop()
+            self._heal.start()  # a full frame once the burst is over
+
+    def _on_heal(self) -> None:
+        if time.monotonic() - self._last_sent >= 0.9 * self.heal_after:
+            # webagg's "refresh": the next frame is a full one (requested as usual)
+            self.fig.canvas.handle_event({"type": "refresh"})  # type: ignore[attr-defined]
 
     def _on_draw_request(self, event: Any) -> None:
         """The browser asks for a frame: blit if the background still holds, else draw."""
@@ -138,17 +168,23 @@ class Blitter:
         else:
             self.full_draws += 1
             self.fig.canvas.draw()
+            self._sent()
 
     def refresh(self) -> str:
         """Show the artists as they are now.
 
-        Returns ``"requested"`` on a web canvas (the browser asks for the frame, then it is
-        blitted or drawn), ``"blit"``, or ``"draw"`` (a full draw is requested: no
-        background yet, or the limits, size or dpi changed).
+        Returns ``"blit"`` (sent at once), ``"requested"`` on a web canvas (the browser
+        asks for the frame when it has shown the last one; then it is blitted or drawn), or
+        ``"draw"`` (a full draw is requested: no background yet, or the limits, size or
+        dpi changed).
         """
         canvas = self.fig.canvas
         if self._web:
+            if self._can_blit() and time.monotonic() - self._last_sent >= self.direct_gap:
+                self._blit()  # the browser is idle: no round trip
+                return "blit"
             canvas.draw_idle()  # sends "draw": the browser answers with a request
+            self._last_sent = time.monotonic()
             return "requested"
         if not self._can_blit():
             self.full_draws += 1
