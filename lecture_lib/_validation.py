@@ -143,13 +143,29 @@ def check_tol(tol: object, name: str = "tol") -> float:
     return as_float(name, tol, positive=True)
 
 
-def check_count(name: str, value: object, minimum: int = 1) -> int:
-    """An integer >= ``minimum``: TypeError for a non-integer, ValueError when too small."""
+#: Lengths, travels and goals beyond this many units are refused: their squares (and the
+#: sums of squares every norm takes) would overflow a float.
+LARGEST = 1e150
+
+
+def safe_ndim(value: object) -> int:
+    """``np.ndim(value)``, or -1 for a ragged sequence numpy cannot shape (validation then
+    says what is wrong, naming the argument)."""
+    try:
+        return int(np.ndim(value))  # type: ignore[arg-type]
+    except (ValueError, TypeError):
+        return -1
+
+
+def check_count(name: str, value: object, minimum: int = 1, maximum: int = 10**9) -> int:
+    """An integer in [``minimum``, ``maximum``]: TypeError for a non-integer, ValueError
+    when out of range."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value}")
-    return int(value)
+    count = int(value)
+    if not minimum <= count <= maximum:
+        raise ValueError(f"{name} must be an integer from {minimum} to {maximum}, got {count}")
+    return count
 
 
 def check_max_iter(max_iter: object, name: str = "max_iter") -> int:

@@ -17,12 +17,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._validation import (
+    LARGEST,
     FloatArray,
     as_array,
     as_float,
     as_vector,
     check_choice,
     check_count,
+    safe_ndim,
     unit_vector,
 )
 from .derivatives import numerical_jacobian as _numerical_jacobian
@@ -52,13 +54,22 @@ def _check_limits(limits: object) -> tuple[float, float] | None:
     """A joint's (lower, upper): real numbers, lower <= upper; ±inf for "no limit"."""
     if limits is None:
         return None
-    if isinstance(limits, (str, bytes)) or np.ndim(limits) != 1 or len(limits) != 2:  # type: ignore[arg-type]
+    if not isinstance(limits, (tuple, list, np.ndarray)) or len(limits) != 2:
         raise TypeError(f"limits must be None or a pair (lower, upper), got {limits!r}")
-    lo, hi = (as_float("limits", v, allow_inf=True) for v in limits)  # type: ignore[attr-defined]
+    lo, hi = (as_float("limits", v, allow_inf=True) for v in limits)
     if lo > hi or lo == np.inf or hi == -np.inf:
         raise ValueError(f"limits must be a pair (lower, upper) with lower <= upper, "
                          f"lower < inf and upper > -inf, got {limits!r}")
     return (lo, hi)
+
+
+def _length(name: str, value: object) -> FloatArray:
+    """A 3-vector of lengths small enough that its squares and their sums stay finite."""
+    v = as_vector(name, value, 3)
+    if np.any(np.abs(v) > LARGEST):
+        raise ValueError(f"{name} must have entries of at most {LARGEST:g} in size (its "
+                         f"squares would overflow), got {v.tolist()}")
+    return v
 
 
 @dataclass(frozen=True)
@@ -68,7 +79,7 @@ class _Joint:
     limits: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "offset", tuple(as_vector("offset", self.offset, 3).tolist()))
+        object.__setattr__(self, "offset", tuple(_length("offset", self.offset).tolist()))
         object.__setattr__(self, "axis", tuple(unit_vector("axis", self.axis).tolist()))
         object.__setattr__(self, "limits", _check_limits(self.limits))
 
@@ -145,7 +156,7 @@ class Chain:
             if not isinstance(joint, (Hinge, Slider)):
                 raise TypeError(f"joints[{i}] must be a Hinge or a Slider, got {joint!r}")
         self.joints: tuple[Joint, ...] = joints
-        self.tip: FloatArray = _frozen(as_vector("tip", tip, 3))
+        self.tip: FloatArray = _frozen(_length("tip", tip))
         self.tip_rotation: FloatArray = _frozen(
             _EYE3.copy() if tip_rotation is None else as_rotation("tip_rotation", tip_rotation))
         self._offsets: FloatArray = np.array([j.offset for j in joints], dtype=float)
@@ -158,6 +169,12 @@ class Chain:
         self._K, self._K2 = K, K @ K
         self._has_slider = not bool(np.all(self._is_hinge))
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
+        for i, (joint, (lo, hi)) in enumerate(zip(joints, lims, strict=True)):
+            travel = np.array([lo, hi])
+            if isinstance(joint, Slider) and np.any(np.abs(travel[np.isfinite(travel)])
+                                                    > LARGEST):
+                raise ValueError(f"joints[{i}]: a slider's limits must be at most {LARGEST:g} "
+                                 f"in size, got {joint.limits}")
         self.lower: FloatArray = _frozen(np.array([lo for lo, _ in lims], dtype=float))
         self.upper: FloatArray = _frozen(np.array([hi for _, hi in lims], dtype=float))
         self._limited = bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
@@ -224,6 +241,12 @@ class Chain:
             value = {k: as_float(f"table[{i}][{k!r}]", row.get(k, 0.0))
                      for k in ("d", "a", "alpha", "offset", "theta")}
             kind = check_choice(f"table[{i}]['kind']", row.get("kind", "R"), ("R", "P"))
+            moving = "theta" if kind == "R" else "d"  # the joint variable: offset, not this
+            if moving in row:
+                raise ValueError(
+                    f"table[{i}] has {moving!r}, but a {'hinge' if kind == 'R' else 'slider'}'s "
+                    f"{moving} is its joint variable φ + offset: give its constant part as "
+                    f"'offset'")
             theta = value["offset"] if kind == "R" else value["theta"]
             d = value["d"] if kind == "R" else value["offset"]
             if convention == "modified":
@@ -309,10 +332,15 @@ class Chain:
         if (type(phi) is np.ndarray and phi.dtype == np.float64  # the solver's own poses
                 and phi.shape[-1:] == (self.dof,) and (phi.ndim == 1 or (batch and phi.ndim == 2))
                 and np.isfinite(phi).all()):
-            return phi
-        if batch and np.ndim(phi) == 2:
-            return as_array(name, phi, (None, self.dof))
-        return as_vector(name, phi, self.dof)
+            arr = phi
+        elif batch and safe_ndim(phi) == 2:
+            arr = as_array(name, phi, (None, self.dof))
+        else:
+            arr = as_vector(name, phi, self.dof)
+        if self._has_slider and np.any(np.abs(arr[..., ~self._is_hinge]) > LARGEST):
+            raise ValueError(f"{name}: a slider's travel must be at most {LARGEST:g} (in the "
+                             f"chain's units), got {arr.tolist()}")
+        return arr
 
     def check_goal(self, goal: ArrayLike, name: str = "goal") -> FloatArray:
         """``goal`` as a finite float array of shape (N,), N = ``e_size``."""
@@ -326,6 +354,8 @@ class Chain:
         """Whether every joint of ``phi`` (M,) or (B, M) is within its limits (± ``atol``)."""
         arr = self.check_phi(phi, batch=True)
         tol = as_float("atol", atol)
+        if tol < 0:
+            raise ValueError(f"atol must be >= 0, got {tol}")
         return bool(np.all(arr >= self.lower - tol) and np.all(arr <= self.upper + tol))
 
     def sample_phi(self, rng: np.random.Generator, n: int | None = None) -> FloatArray:
@@ -344,9 +374,10 @@ class Chain:
         free = np.where(self._is_hinge, np.pi, 1.0)
         lo = np.where(np.isfinite(self.lower), self.lower, -free)
         hi = np.where(np.isfinite(self.upper), self.upper, free)
-        if n is None:
-            return rng.uniform(lo, hi, size=self.dof)
-        return rng.uniform(lo, hi, size=(check_count("n", n, minimum=0), self.dof))
+        size = (self.dof,) if n is None else (check_count("n", n, minimum=0, maximum=10**8),
+                                              self.dof)
+        u = rng.random(size)
+        return (1.0 - u) * lo + u * hi  # = lo + u (hi - lo), which could overflow
 
     # --- forward kinematics ----------------------------------------------------------------
     def _local(self, phis: FloatArray) -> FloatArray:
@@ -575,10 +606,14 @@ class PlanarArm(Chain):
     def __init__(self, lengths: Sequence[float], limits: object = None):
         self.lengths = tuple(lengths)
         M = len(self.lengths)
-        if limits is None or np.ndim(limits) == 1:  # type: ignore[arg-type]
+        if limits is not None and not isinstance(limits, (tuple, list, np.ndarray)):
+            raise TypeError(f"limits must be None, a pair (lower, upper) or one pair per "
+                            f"link, got {limits!r}")
+        if limits is None or (len(limits) == 2 and not any(  # one pair for every joint
+                isinstance(v, (tuple, list, np.ndarray)) for v in limits)):
             per_joint = [limits] * M
         else:
-            per_joint = list(limits)  # type: ignore[call-overload]
+            per_joint = list(limits)
             if len(per_joint) != M:
                 raise ValueError(f"limits must hold one (lower, upper) pair per link ({M}), "
                                  f"got {len(per_joint)}")
@@ -600,6 +635,8 @@ class PlanarArm(Chain):
         """The lecture's closed form, for every link at once (and every pose of a batch):
         link i points along the sum of the angles before it,
         e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
+        if np.abs(phi).max(initial=0.0) > 1e9:  # so huge that their running sum could overflow
+            phi = np.remainder(phi, 2.0 * np.pi)
         theta = np.cumsum(phi, axis=-1)
         links = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
         links[..., 1:, 0] = self._lengths * np.cos(theta)
@@ -647,7 +684,9 @@ def planar_arm(lengths: ArrayLike, limits: object = None) -> PlanarArm:
     >>> np.round(arm.end_effector([0.0, np.pi / 2]), 12) + 0.0
     array([1., 1.])
     """
-    arr = as_array("lengths", np.atleast_1d(lengths) if np.ndim(lengths) == 0 else lengths, (None,))
-    if arr.size == 0 or np.any(arr <= 0):
-        raise ValueError(f"lengths must be one or more link lengths > 0, got {arr.tolist()}")
+    arr = as_array("lengths", np.atleast_1d(lengths) if safe_ndim(lengths) == 0 else lengths,
+                   (None,))
+    if arr.size == 0 or np.any(arr <= 0) or np.any(arr > LARGEST):
+        raise ValueError(f"lengths must be one or more link lengths > 0 and at most "
+                         f"{LARGEST:g}, got {arr.tolist()}")
     return PlanarArm([as_float("lengths", v) for v in arr], limits=limits)

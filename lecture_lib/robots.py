@@ -22,7 +22,8 @@ def panda(limits: bool = True) -> Chain:
     The manufacturer's modified Denavit-Hartenberg table (metres: d1 = 0.333, d3 = 0.316,
     a4 = 0.0825, a5 = -0.0825, d5 = 0.384, a7 = 0.088, flange 0.107), written the lecture's
     way: at Φ = 0 every frame is aligned with the world, so each joint is an offset rᵢ and
-    an axis aᵢ, and the end effector is the flange centre.
+    an axis aᵢ; the end effector is the flange, whose frame at Φ = 0 is Franka's
+    (x along the world's x, z pointing down: ``tip_rotation`` = diag(1, −1, −1)).
 
     Parameters
     ----------
@@ -40,7 +41,7 @@ def panda(limits: bool = True) -> Chain:
             ((0, 0, 0), (0, -1, 0)), ((0.088, 0, 0), (0, 0, -1))]
     joints = [Hinge(offset=r, axis=a, limits=PANDA_LIMITS[i] if limits else None)
               for i, (r, a) in enumerate(spec)]
-    return Chain(joints, tip=(0, 0, -0.107))
+    return Chain(joints, tip=(0, 0, -0.107), tip_rotation=np.diag([1.0, -1.0, -1.0]))
 
 
 

@@ -73,7 +73,7 @@ def imports(path: Path) -> list[tuple[str, int]]:
 def test_the_package_is_found_and_relative_imports_resolve():
     assert len(modules()) > 10
     found = {name for name, _ in imports(PACKAGE / "ik" / "batch.py")}
-    assert {"lecture_lib.chain", "lecture_lib.ik.settings", "numpy"} <= found
+    assert {"lecture_lib._validation", "lecture_lib.ik.settings", "numpy"} <= found
     assert "lecture_lib.ik" in {name for name, _ in imports(PACKAGE / "__init__.py")}
 
 

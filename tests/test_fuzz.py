@@ -13,8 +13,8 @@ The rules (DESIGN.md, "Behaviour that every caller may rely on"):
 Each test counts its calls and asserts its share, so one run makes at least 10,000 calls.
 Hypothesis runs derandomized (the same examples in every run, in CI too).
 
-``KNOWN_BUGS`` lists the failures already reported (each with a minimal reproduction marked
-``xfail(strict=True)`` at the end of this file); a call that fails in exactly that way is
+``KNOWN_BUGS`` lists failures already reported (each with a minimal reproduction kept
+as a regression test at the end of this file); a call that fails in exactly that way is
 counted, not failed. Remove an entry when its reproduction starts to pass.
 """
 
@@ -94,27 +94,9 @@ _CHAIN_IK = frozenset({"Hinge", "Slider", "Chain", "planar_arm", "from_dh", "end
                        "frame_and_jacobian", "fk_and_jacobian", "numerical_jacobian_chain",
                        "clamp", "within_limits", "sample_phi", "solve_ik", "solve_ik_batch",
                        "reach"})
-KNOWN_BUGS = [
-    # chain.py / ik: lengths, travel, goals or damping so large that sums and squares
-    # overflow (a RuntimeWarning, or inf/NaN with warnings off)
-    KnownBug("overflow", _CHAIN_IK, RuntimeWarning, "overflow|invalid value", True),
-    KnownBug("overflow", _CHAIN_IK, None, "", True),
-    # ik/steps.py: np.linalg.solve on a singular system (inverse with a pinned joint's
-    # column zeroed; dls with damping so small that λ² underflows)
-    KnownBug("singular-solve", frozenset({"solve_ik", "solve_ik_batch"}),
-             np.linalg.LinAlgError, "Singular matrix"),
-    # chain.py / ik: np.ndim() on a ragged sequence before validation, raw numpy message
-    KnownBug("ragged", _CHAIN_IK, ValueError, "inhomogeneous shape"),
-    # chain.py PlanarArm: limits=5 iterates an int
-    KnownBug("planar-limits", frozenset({"planar_arm"}), TypeError, "not iterable"),
-    # chain.py sample_phi: n = 10**400 passes check_count, then numpy's raw message
-    KnownBug("huge-n", frozenset({"sample_phi"}), ValueError, "Maximum allowed dimension"),
-    # chain.py numerical_jacobian: a pose whose FK overflows is reported as "f is not finite
-    # near x", the names of derivatives.numerical_jacobian, not phi
-    KnownBug("numjac-names", frozenset({"numerical_jacobian_chain"}), ValueError,
-             "f is not finite near x", True),
-    # chain.py within_limits: a negative atol is accepted
-    KnownBug("negative-atol", frozenset({"within_limits"}), AssertionError, "atol"),
+KNOWN_BUGS: list[KnownBug] = [
+    # none open: each bug found here was fixed, and its reproduction below stays as a
+    # regression test (test_known_bug_is_fixed). A new one goes here with its reproduction.
 ]
 
 
@@ -157,6 +139,8 @@ def check_result(out, chain=None):
     for r in results:
         if isinstance(r, ll.IKResult):
             assert r.status in ll.ik.STATUSES
+            if chain is None:  # a reproduction: the finite-values rule above is what it checks
+                continue
             assert r.phis.shape == (r.iterations + 1, chain.dof)
             assert np.all(r.phis >= chain.lower) and np.all(r.phis <= chain.upper), \
                 "a pose in the history leaves the joint limits"
@@ -304,11 +288,12 @@ def fuzz_constructors(data):
                                      [None, "abc", [0.0], [-1.0], [], [np.nan], [1j, 1],
                                       [10**400], [[1, 2]], [1, [2]]],
                                      [[1e308, 1e308], [1e-300], [1e200] * 3]))
-        n = len(lengths[0]) if lengths[1] == "ok" else 2
+        n = len(lengths[0]) if lengths[1] in ("ok", "extreme") else 2
         limits = data.draw(argument("limits", st.one_of(
             LIMITS_OK, st.lists(st.tuples(floats(-3, 0), floats(0, 3)), min_size=n,
                                 max_size=n)),
-            [*BAD_LIMITS, [(0, 1)] * (n + 1), [(0, 1), 5], [[(0, 1)]] * n],
+            [*(v for v in BAD_LIMITS if n != 1 or v != [[1, 2]]),  # one pair per link: ok
+             [(0, 1)] * (n + 1), [(0, 1), 5], [[(0, 1)]] * n],
             [(-1e308, 1e308)]))
         values, bad, extreme = split({"lengths": lengths, "limits": limits})
         arm = call(group, "planar_arm", ll.planar_arm, bad=bad, extreme=extreme, **values)
@@ -320,8 +305,8 @@ def fuzz_constructors(data):
         for _ in range(int(rng.integers(1, 5))):
             row = {"d": float(rng.normal()), "a": float(rng.normal()),
                    "alpha": float(rng.uniform(-3, 3))}
-            if rng.random() < 0.3:
-                row.update(kind="P", limits=(0.0, 0.5))
+            if rng.random() < 0.3:  # a slider: its d is the joint variable, its constant "offset"
+                row.update(kind="P", limits=(0.0, 0.5), offset=row.pop("d"))
             rows.append(row)
         bad: tuple = ()
         corrupt = data.draw(st.sampled_from(["none", "none", "value", "key", "kind", "row",
@@ -397,9 +382,10 @@ def chains(draw):
     if kind == "robot":
         return ll.robots.ROBOTS[draw(st.sampled_from(sorted(ll.robots.ROBOTS)))](), False
     joints = [valid_joint(rng) for _ in range(int(rng.integers(1, 6)))]
-    if kind == "wide":  # limits so wide that a sample's range overflows
-        joints[0] = type(joints[0])(offset=joints[0].offset, axis=joints[0].axis,
-                                    limits=draw(st.sampled_from(EXTREME_LIMITS)))
+    if kind == "wide":  # a hinge's limits so wide that a sample's range overflows (a
+        # slider's travel beyond LARGEST is refused by Chain: see test_huge_slider_limits)
+        joints[0] = ll.Hinge(offset=joints[0].offset, axis=joints[0].axis,
+                             limits=draw(st.sampled_from(EXTREME_LIMITS)))
     return ll.Chain(joints, tip=rng.normal(size=3)), kind == "wide"
 
 
@@ -436,14 +422,8 @@ def fuzz_kinematics(case, data):
     call(group, "clamp", chain.clamp, phi, bad=bad, extreme=extreme,
          check=lambda p: check_within(chain, p))
     atol, atol_how = data.draw(argument("atol", floats(0, 1), [*BAD_SCALARS, -1.0]))
-    if atol_how == "bad" and isinstance(atol, float) and atol == -1.0:
-        def check_atol(out):
-            raise AssertionError("within_limits accepted a negative atol")
-    else:
-        check_atol = None
     call(group, "within_limits", chain.within_limits, phi, atol,
-         bad=bad + (("atol",) if atol_how == "bad" and check_atol is None else ()),
-         extreme=extreme, check=check_atol)
+         bad=bad + (("atol",) if atol_how == "bad" else ()), extreme=extreme)
     n, n_how = data.draw(argument("n", st.one_of(st.none(), st.integers(0, 5)),
                                   [-1, 1.5, "3", np.nan, 10**400, True]))
     generator = data.draw(st.sampled_from(["ok", "ok", "ok", 5, None, "rng"]))
@@ -652,9 +632,9 @@ def solver_chains(draw):
         name = draw(st.sampled_from(["puma560", "stanford", "cobra600", "ur5"]))
         return ll.robots.ROBOTS[name](), False
     joints = [valid_joint(rng) for _ in range(int(rng.integers(2, 5)))]
-    if kind == "wide":
-        joints[-1] = type(joints[-1])(offset=joints[-1].offset, axis=joints[-1].axis,
-                                      limits=draw(st.sampled_from(EXTREME_LIMITS)))
+    if kind == "wide":  # a hinge's limits so wide that sampling a restart could overflow
+        joints[-1] = ll.Hinge(offset=joints[-1].offset, axis=joints[-1].axis,
+                              limits=draw(st.sampled_from(EXTREME_LIMITS)))
     return ll.Chain(joints, tip=rng.normal(size=3)), kind == "wide"
 
 
@@ -806,12 +786,17 @@ REPRODUCTIONS = {
 }
 
 
-@pytest.mark.xfail(strict=True, reason="a known library bug (KNOWN_BUGS): when this passes, "
-                   "remove the case here and its KNOWN_BUGS entry")
 @pytest.mark.parametrize("label", sorted(REPRODUCTIONS))
 def test_known_bug_is_fixed(label):
+    """Each bug the fuzzing found, reduced to one call: it now follows the rules."""
     function, fn, names, is_bad = REPRODUCTIONS[label]
     before = KNOWN.copy()
     call("reproductions", function, fn, bad=names if is_bad else (),
          extreme=() if is_bad else names)
     assert KNOWN == before, f"still fails as {label.split(':')[0]}"
+
+
+def test_huge_slider_limits_are_refused_naming_the_limits():
+    """A slider travelling 1e308 would overflow every sum of lengths: Chain refuses it."""
+    with pytest.raises(ValueError, match="limits"):
+        ll.Chain([ll.Slider(limits=(-1e308, 1e308)), ll.Hinge()], tip=(1, 0, 0))

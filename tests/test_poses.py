@@ -287,9 +287,7 @@ def test_angle_error_is_measured_r_g_r_e_transposed_not_r_e_transposed_r_g():
 
 
 @pytest.mark.parametrize("method, make, max_iter, rate", [
-    pytest.param("inverse", ll.robots.puma560, 200, 0.9, marks=pytest.mark.xfail(
-        strict=True, raises=np.linalg.LinAlgError, reason="inverse with a joint pinned at its "
-        "limit re-solves with that column zeroed: np.linalg.solve raises on the singular J")),
+    ("inverse", ll.robots.puma560, 200, 0.9),  # a joint pinned at a limit: clamped only
     # square: 6 joints, 6-DOF e
     ("inverse", ll.robots.ur5, 200, 0.9),
     ("pinv", ll.robots.puma560, 200, 0.9),
@@ -388,9 +386,6 @@ def test_solve_ik_and_solve_ik_batch_agree_on_frames(make):
             np.testing.assert_allclose(r.phis, rs[b].phis, rtol=0, atol=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="a restart that stalls on a plateau (the error creeping "
-                   "down by ~1e-12 relative per step) stops after 27 steps alone and 28 in a "
-                   "batch: improved()'s 1e-12 threshold is decided by round-off")
 def test_solve_ik_and_solve_ik_batch_count_the_same_iterations_on_a_plateau():
     chain = ll.robots.puma560()
     T = pose_goals(chain, 12, seed=4)[10]

@@ -145,10 +145,6 @@ REFERENCES = {
 NAMES = sorted(REFERENCES)
 SIX_OR_SEVEN = [name for name in NAMES if len(REFERENCES[name].limits) >= 6]
 
-# the Panda's end frame: orientation compared up to its constant tool rotation (see below)
-PANDA_FRAME = pytest.mark.xfail(
-    strict=True, reason="robots.panda() keeps tip_rotation = I: its end frame is Franka's "
-    "flange frame turned by R_x(pi) (z up at phi = 0 instead of out of the flange)")
 
 
 def poses(ref, n, seed):
@@ -162,8 +158,7 @@ def test_the_tables_cover_every_reference_robot():
 
 
 # --- forward kinematics ----------------------------------------------------------------------
-@pytest.mark.parametrize("name", [pytest.param(n, marks=PANDA_FRAME) if n == "panda" else n
-                                  for n in NAMES])
+@pytest.mark.parametrize("name", NAMES)
 def test_end_frame_matches_the_published_parameters(name):
     ref, chain = REFERENCES[name], ll.robots.ROBOTS[name]()
     qs = poses(ref, 200, seed=1)
@@ -368,9 +363,6 @@ def test_from_dh_rejects_bad_tables_naming_what_is_wrong(table, kwargs, error, w
     assert words in str(info.value)
 
 
-@pytest.mark.xfail(strict=True, reason="from_dh silently ignores a hinge row's 'theta' "
-                   "(its angle is phi + 'offset') and a slider row's 'd' (its travel is "
-                   "phi + 'offset'): a given number is dropped without an error")
 @pytest.mark.parametrize("row", [{"theta": 0.5, "a": 1.0}, {"kind": "P", "d": 0.5}])
 def test_from_dh_does_not_drop_a_parameter_it_was_given(row):
     with pytest.raises(ValueError, match=r"theta|'d'"):

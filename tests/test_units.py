@@ -123,9 +123,6 @@ def test_default_options_reach_the_same_goals_in_millimetres(name):
     assert ok_a.mean() >= 0.995 and ok_b.mean() == ok_a.mean()
 
 
-@pytest.mark.xfail(strict=True, reason="restart poses are seeded by the goal's bytes "
-                   "(ik.settings.restart_pose), so the same goal in millimetres gets other "
-                   "restarts: iteration counts differ by hundreds once a restart is needed")
 def test_default_restarts_do_not_depend_on_the_units():
     chain = ll.robots.stanford()
     big = scaled(chain, 1000.0)

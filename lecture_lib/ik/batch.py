@@ -7,17 +7,25 @@ leave the working set, and their history is carried forward unchanged.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
-from ..chain import Chain
 from ..tree import Tree
 from .fabrik import fabrik_pass
 from .goals import Goal, as_goal
 from .nullspace import Gradient
 from .results import Attempt, IKBatchResult
-from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
+from .settings import (
+    RESTARTS,
+    Settings,
+    check_skeleton,
+    restart_pose,
+    settings,
+    start_poses,
+)
 from .skeleton import Skeleton
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
@@ -96,8 +104,7 @@ def with_restarts_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
         again = np.flatnonzero(np.isin(result.status, (STATUSES[STALLED], STATUSES[MAX_ITER])))
         if again.size == 0:
             break
-        starts = np.array([restart_pose(chain, s.seed, k, goal.frame(int(b)).ravel(),
-                                        phi0s[b]) for b in again])
+        starts = np.tile(restart_pose(chain, s.seed, k), (again.size, 1))
         result.merge_restart(again, descend_batch(chain, goal.rows(again), starts, s), k)
     return result
 
@@ -139,12 +146,11 @@ def solve_ik_batch(chain: Skeleton, goals: ArrayLike, phi0: ArrayLike | None = N
     >>> rs[0].status
     'converged'
     """
-    pose = np.ndim(goals) == 3 and not isinstance(chain, Tree)
-    s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
-                 angle_tol, pose, secondary, gain)
-    if not isinstance(chain, (Chain, Tree)):  # for the type checker; settings() has raised
-        raise TypeError("chain must be a Chain or a Tree")
-    g = as_goal(chain, goals, s.weight, batch=True, weights=weights)
+    skeleton = check_skeleton(chain)
+    g = as_goal(skeleton, goals, 1.0, batch=True, weights=weights)  # the goals first
+    s = settings(skeleton, method, beta, tol, max_iter, damping, max_step, patience, restarts,
+                 seed, angle_tol, g.is_pose, secondary, gain)
+    g = replace(g, weight=s.weight)
     B = g.position.shape[0]
     if B == 0:
         shape = (f"(B, {chain.tip_count}, 3)" if isinstance(chain, Tree)

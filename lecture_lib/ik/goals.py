@@ -21,7 +21,7 @@ from typing import cast
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validation import FloatArray, as_array, as_vector
+from .._validation import LARGEST, FloatArray, as_array, as_vector, safe_ndim
 from ..transforms import as_rotation, rotation_vector
 from ..tree import Tree
 from .skeleton import Skeleton
@@ -138,7 +138,7 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
     name = "goals" if batch else "goal"
     if isinstance(chain, Tree):
         K = chain.tip_count
-        position = as_array(name, goal, (None, K, 3) if batch else (K, 3))
+        position = _near(name, as_array(name, goal, (None, K, 3) if batch else (K, 3)))
         w = None
         if weights is not None:
             w = as_vector("weights", weights, K)
@@ -148,10 +148,10 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
     if weights is not None:
         raise ValueError("weights weigh the end effectors of a Tree; a chain has one end "
                          "effector: leave weights=None")
-    frame = np.ndim(goal) == (3 if batch else 2)  # type: ignore[arg-type]
+    frame = safe_ndim(goal) == (3 if batch else 2)
     if not frame:
         shape = (None, chain.e_size) if batch else (chain.e_size,)
-        return Goal(as_array(name, goal, shape), None, weight)
+        return Goal(_near(name, as_array(name, goal, shape)), None, weight)
     T = as_array(name, goal, (None, 4, 4) if batch else (4, 4))
     if not np.allclose(T[..., 3, :], [0.0, 0.0, 0.0, 1.0]):
         raise ValueError(f"{name} must be a position ({chain.e_size},) or a 4x4 frame whose "
@@ -166,4 +166,12 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
     if n == 2 and not (np.allclose(T[..., 2, 3], 0.0) and np.allclose(T[..., 2, 2], 1.0)):
         raise ValueError(f"{name} must lie in the arm's xy-plane and turn about z only "
                          f"(a planar arm's pose is x, y and one angle)")
-    return Goal(T[..., :n, 3].copy(), rotations, weight)
+    return Goal(_near(name, T[..., :n, 3].copy()), rotations, weight)
+
+
+def _near(name: str, position: FloatArray) -> FloatArray:
+    """Goal positions whose squares cannot overflow (each coordinate at most LARGEST)."""
+    if np.any(np.abs(position) > LARGEST):
+        raise ValueError(f"{name} must have coordinates of at most {LARGEST:g} in size (the "
+                         f"squares of its distances would overflow), got {position.tolist()}")
+    return position

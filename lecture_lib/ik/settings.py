@@ -15,6 +15,7 @@ from .._validation import (
     check_choice,
     check_count,
     check_tol,
+    safe_ndim,
 )
 from ..chain import Chain, PlanarArm
 from ..tree import Tree
@@ -85,6 +86,14 @@ def length_scale(chain: Skeleton) -> float:
     return rigid if rigid > 0 else 1.0
 
 
+def check_skeleton(chain: object) -> Skeleton:
+    """``chain`` if it is a Chain (or planar arm) or a Tree, else a TypeError."""
+    if not isinstance(chain, (Chain, Tree)):
+        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm) or Tree, "
+                        f"got {chain!r}")
+    return chain
+
+
 def settings(chain: object, method: object, beta: object, tol: object, max_iter: object,
              damping: object, max_step: object, patience: object, restarts: object,
              seed: object, angle_tol: object = 1e-6, pose: bool = False,
@@ -93,9 +102,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
 
     ``pose``: the goal is a full pose (position and orientation), not a position.
     """
-    if not isinstance(chain, (Chain, Tree)):
-        raise TypeError(f"chain must be a lecture_lib Chain (or planar_arm) or Tree, "
-                        f"got {chain!r}")
+    chain = check_skeleton(chain)
     method = check_choice("method", method, ALL_METHODS)
     if isinstance(chain, Tree):
         blocks = (chain.e_size,) * chain.tip_count
@@ -122,7 +129,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         method=method, beta=check_beta(beta), tol=check_tol(tol),
         angle_tol=check_tol(angle_tol, "angle_tol"), weight=0.5 * scale,
         max_iter=check_count("max_iter", max_iter, minimum=1),
-        damping=None if damping is None else as_float("damping", damping, positive=True),
+        damping=None if damping is None else _damping(damping, scale),
         lam0=1e-3 * scale,
         max_step=0.25 * scale if max_step is None else as_float("max_step", max_step,
                                                                  positive=True),
@@ -149,7 +156,7 @@ def start_poses(chain: Skeleton, phi0: object, B: int | None) -> FloatArray:
     """phi0 checked against the limits: (M,) for one goal (``B`` None), else (B, M)."""
     if phi0 is None:
         phi = default_phi0(chain)
-    elif B is not None and np.ndim(phi0) == 2:  # type: ignore[arg-type]
+    elif B is not None and safe_ndim(phi0) == 2:
         phi = as_array("phi0", phi0, (B, chain.dof))
     else:
         phi = chain.check_phi(phi0, "phi0")  # type: ignore[arg-type]
@@ -166,9 +173,17 @@ def start_poses(chain: Skeleton, phi0: object, B: int | None) -> FloatArray:
     return np.tile(phi, (B, 1))
 
 
-def restart_pose(chain: Skeleton, seed: int, k: int, goal: FloatArray,
-                 phi0: FloatArray) -> FloatArray:
-    """The k-th random restart for one goal: seeded by (seed, k, goal, phi0) alone, so a goal
-    gets the same restarts whether it is solved alone or in a batch."""
-    words = np.frombuffer(np.concatenate([goal, phi0]).tobytes(), dtype=np.uint32)
-    return chain.sample_phi(np.random.default_rng([seed, k, *words.tolist()]))
+def restart_pose(chain: Skeleton, seed: int, k: int) -> FloatArray:
+    """The k-th random restart: seeded by (seed, k) alone, so a goal gets the same restarts
+    whether it is solved alone or in a batch, and in millimetres as in metres."""
+    return chain.sample_phi(np.random.default_rng([seed, k]))
+
+
+def _damping(damping: object, scale: float) -> float:
+    """A fixed λ, a length: between 10⁻⁹ and 10⁹ times the chain's, where J Jᵀ + λ² I can
+    be solved (a smaller λ² vanishes next to J Jᵀ, a larger one overflows)."""
+    lam = as_float("damping", damping, positive=True)
+    if not 1e-9 * scale <= lam <= 1e9 * scale:
+        raise ValueError(f"damping must be between {1e-9 * scale:.3g} and {1e9 * scale:.3g} "
+                         f"(1e-9 to 1e9 times the chain's length {scale:.3g}), got {lam:g}")
+    return lam

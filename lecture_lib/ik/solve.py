@@ -12,16 +12,24 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
-from ..tree import Tree
 from .fabrik import fabrik_pass
 from .goals import Goal, as_goal
 from .nullspace import Gradient
 from .results import IKResult
-from .settings import RESTARTS, Settings, restart_pose, settings, start_poses
+from .settings import (
+    RESTARTS,
+    Settings,
+    check_skeleton,
+    restart_pose,
+    settings,
+    start_poses,
+)
 from .skeleton import Skeleton
 from .steps import ccd_sweep, clamp_step, norms, step_within_limits
 from .stopping import (
@@ -82,7 +90,7 @@ def with_restarts(chain: Skeleton, goal: Goal, phi0: FloatArray, s: Settings) ->
     for k in range(1, s.restarts + 1):
         if result.status not in (STATUSES[STALLED], STATUSES[MAX_ITER]):
             break
-        start = restart_pose(chain, s.seed, k, goal.frame().ravel(), phi0)
+        start = restart_pose(chain, s.seed, k)
         result = result.followed_by(descend(chain, goal, start, s), k)
     return result
 
@@ -221,8 +229,7 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
     >>> bool(center_objective(arm, second.phi) < center_objective(arm, plain.phi))
     True
     """
-    pose = np.ndim(goal) == 2 and not isinstance(chain, Tree)
+    g = as_goal(check_skeleton(chain), goal, 1.0, batch=False, weights=weights)  # g first
     s = settings(chain, method, beta, tol, max_iter, damping, max_step, patience, restarts, seed,
-                 angle_tol, pose, secondary, gain)
-    return with_restarts(chain, as_goal(chain, goal, s.weight, batch=False, weights=weights),
-                         start_poses(chain, phi0, None), s)
+                 angle_tol, g.is_pose, secondary, gain)
+    return with_restarts(chain, replace(g, weight=s.weight), start_poses(chain, phi0, None), s)

@@ -155,7 +155,8 @@ def step_within_limits(step: StepRule, J: FloatArray, de: FloatArray,
                        scale: FloatArray | None = None,
                        z: FloatArray | None = None) -> FloatArray:
     """ΔΦ from ``step``; a joint pinned at its limit leaves J (its column is zeroed) and the
-    step is taken again, so the other joints do its share of Δe.
+    step is taken again, so the other joints do its share of Δe. (Not for the lecture's
+    square J⁻¹: without a column it is singular; the clamp to the limits is all it gets.)
 
     ``scale`` (M,), if given, measures each joint in its own unit first: the step is taken
     for J·diag(scale) and ΔΦ = diag(scale)·ΔΨ. With a slider's unit the chain's length,
@@ -169,7 +170,7 @@ def step_within_limits(step: StepRule, J: FloatArray, de: FloatArray,
     dphi = step(Js, de, damping)
     if zs is not None:
         dphi = dphi + null_step(step, Js, zs, damping)
-    if chain.has_limits:
+    if chain.has_limits and step is not step_inverse:  # J⁻¹ has no joint to spare
         pinned = pinned_joints(phi, dphi, chain.lower, chain.upper)
         if J.ndim == 2:
             if pinned.any():
