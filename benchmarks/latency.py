@@ -152,7 +152,8 @@ def browser_share(notebooks, presses: int, drag: bool) -> list[dict]:
                         demo = demos.nth(i)
                         handle = demo.locator(".widget-slider [role='slider']").first
                         handle.scroll_into_view_if_needed()
-                        r = measure_key_latency(page, demo, handle, presses)
+                        # one step at a time, as a student taps a key (0.4 s apart)
+                        r = measure_key_latency(page, demo, handle, presses, quiet_ms=400)
                         row = {"notebook": nb, "demo": i + 1, "mode": mode, **r}
                         if drag and demo.locator(".ik-draggable").count():
                             row["drag"] = measure_drag(page, demo, (0.22, 0.5), (0.34, 0.35))

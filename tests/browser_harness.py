@@ -425,21 +425,22 @@ def percentile(values, q: float) -> float:
 
 
 def measure_key_latency(page, demo, handle, presses: int, key: str = "ArrowRight",
-                        timeout: float = 5.0) -> dict:
+                        timeout: float = 5.0, quiet_ms: float = 150.0) -> dict:
     """Press ``key`` on a slider ``presses`` times, one at a time; per press the ms from
     keydown to changed readout text and to changed canvas pixels (both timed in the page).
 
     Returns ``{"text": [...], "canvas": [...], "frame_in": [...], "missed": n}``:
     ``frame_in`` is keydown to the arrival of the frame's PNG in the page (the kernel and
     the transfer; ``canvas`` minus it is the browser's decode and paint); ``missed``:
-    presses after which readout or canvas did not change within ``timeout``.
+    presses after which readout or canvas did not change within ``timeout``. Each press
+    waits until the canvas has been still for ``quiet_ms``.
     """
     if not install_probe(demo):
         raise AssertionError("no ipympl canvas and readout to time in this demo")
     handle.focus()
     text, canvas, frame_in, missed = [], [], [], 0
     for _ in range(presses):
-        wait_quiet(demo)
+        wait_quiet(demo, quiet_ms=quiet_ms)
         arm_probe(demo)
         page.keyboard.press(key)
         deadline = time.monotonic() + timeout
