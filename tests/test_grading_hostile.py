@@ -260,3 +260,20 @@ def test_cases_are_drawn_here_and_hidden_ones_differ_per_run(batch):
     assert a.hidden_seed("fk_2d", 60231) == a.hidden_seed("fk_2d", 60231)
     task = EXERCISES["03_arm_2d"][0]
     assert len(make_cases(task, True, a.hidden_seed("fk_2d", 1))) == 16
+
+
+def test_two_graders_at_once_never_share_a_kernel_uid(tmp_path):
+    """A grader sweeps every process of its kernel's uid: two graders on one machine must
+    therefore never hand out the same uid (each claims its uids with a lock)."""
+    if os.geteuid() != 0:
+        pytest.skip("kernel uids are only handed out when the grader runs as root")
+    script = ("from lecture_lib.course.grade import session\n"
+              "print(' '.join(str(session.kernel_uid()) for _ in range(5)), flush=True)\n"
+              "import time; time.sleep(3)\n")
+    runs = [subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+            for _ in range(2)]
+    uids = [set(map(int, run.stdout.readline().split())) for run in runs]
+    for run in runs:
+        run.wait(timeout=30)
+    assert len(uids[0]) == len(uids[1]) == 5
+    assert not uids[0] & uids[1], f"both graders got uids {sorted(uids[0] & uids[1])}"

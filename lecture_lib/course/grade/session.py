@@ -301,6 +301,8 @@ class Kernel:
                 pass
         self._to = self._from = -1
         sweep(self.proc.pid, self.uid)
+        release_uid(self.uid)
+        self.uid = None
 
 
 def _user_tasks() -> int:
@@ -316,8 +318,41 @@ def _user_tasks() -> int:
     return count
 
 
+#: Where graders running at the same time claim kernel uids (a lock file per uid).
+UID_LOCKS = Path("/run/lock/ik-grade-uids")
+_claimed: dict[int, int] = {}  # uid -> the fd that holds its lock
+
+
 def kernel_uid() -> int | None:
-    """A fresh uid for the next kernel when the grader is root (none when it is not)."""
+    """A fresh uid for the next kernel when the grader is root (none when it is not).
+
+    The uid is claimed with an exclusive lock (``UID_LOCKS``) and is in no running process,
+    so two graders on one machine never share a uid: each sweeps only its own kernels'.
+    The lock is released by :func:`release_uid`, or by the system when the grader exits.
+    """
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         return None
-    return UID_BASE + next(_uids) % 1_000_000
+    import fcntl
+
+    UID_LOCKS.mkdir(mode=0o700, parents=True, exist_ok=True)
+    in_use = {u for _, _, u, _ in _processes().values()}
+    for _ in range(1_000_000):
+        uid = UID_BASE + next(_uids) % 1_000_000
+        if uid in _claimed or uid in in_use:
+            continue
+        fd = os.open(UID_LOCKS / str(uid), os.O_CREAT | os.O_RDWR, 0o600)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:  # another grader holds it
+            os.close(fd)
+            continue
+        _claimed[uid] = fd
+        return uid
+    raise RuntimeError("no free kernel uid: a million are claimed by other graders")
+
+
+def release_uid(uid: int | None) -> None:
+    """Give a kernel's uid back once all its processes are gone."""
+    fd = _claimed.pop(uid, None) if uid is not None else None
+    if fd is not None:
+        os.close(fd)
