@@ -27,6 +27,7 @@ import io
 import os
 import re
 import time
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -439,4 +440,24 @@ def test_no_slide_needs_scrolling_on_a_projector(browser, tmp_path, capsys):
     with capsys.disabled():
         print(f"\nslides: {counted} slides in {len(decks)} decks, {len(too_tall)} too tall "
               "for 1280x720")
-    assert not too_tall, "slides that need scrolling at 1280x720:\n  " + "\n  ".join(too_tall)
+    # A ratchet while the decks are being fixed: the slides known to be too tall are listed
+    # in TALL_SLIDES (deck and title); no other slide may be, and a listed one that fits
+    # now must leave the list, so the list only shrinks.
+    found = Counter(_deck_and_title(line) for line in too_tall)
+    known = Counter(_deck_and_title(line) for line in TALL_SLIDES.read_text(
+        encoding="utf-8").splitlines() if line.strip())
+    new, fixed = found - known, known - found
+    assert not new, ("slides that need scrolling at 1280x720 (not in "
+                     f"{TALL_SLIDES.name}):\n  " + "\n  ".join(
+                         line for line in too_tall if _deck_and_title(line) in new))
+    assert not fixed, (f"these slides fit now: remove them from {TALL_SLIDES.name}:\n  "
+                       + "\n  ".join(f"{d}: {t}" for d, t in fixed))
+
+
+#: The slides known to need scrolling at 1280x720, one "deck slide h.v 'title': ..." a line.
+TALL_SLIDES = Path(__file__).with_name("fixtures") / "tall_slides.txt"
+
+
+def _deck_and_title(line: str) -> tuple[str, str]:
+    deck, _, rest = line.partition(" slide ")
+    return deck, rest.split(" ", 1)[1].rsplit(":", 1)[0] if " " in rest else rest

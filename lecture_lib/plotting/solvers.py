@@ -27,7 +27,8 @@ if TYPE_CHECKING:
     from ..ik import IKBatchResult
 
 #: One color per IK method, shared by every comparison figure and demo.
-METHOD_COLORS = {"inverse": "C5", "transpose": "C1", "pinv": "C2", "dls": "C0", "ccd": "C4"}
+METHOD_COLORS = {"inverse": "C5", "transpose": "C1", "pinv": "C2", "dls": "C0", "ccd": "C4",
+                 "sdls": "#E69F00", "fabrik": "#009E73"}
 
 #: The classes of a basins picture: (name, color), indexed by
 #: :func:`~lecture_lib.analysis.basin_labels`.

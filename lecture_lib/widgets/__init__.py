@@ -15,7 +15,8 @@ Still figures (``new_figure``, ``picture``) live in :mod:`lecture_lib.plotting`.
 - :mod:`~lecture_lib.widgets.chains`: ``fk_demo``, ``jacobian_demo``, ``jacobian3d_demo``
   (built by :func:`~lecture_lib.widgets.chains.chain_demo`);
 - :mod:`~lecture_lib.widgets.solvers`: ``ik_demo``, ``ik_methods_demo``, ``follow_demo``;
-- :mod:`~lecture_lib.widgets.poses`: ``pose_demo`` (position only vs the full pose).
+- :mod:`~lecture_lib.widgets.poses`: ``pose_demo`` (position only vs the full pose);
+- :mod:`~lecture_lib.widgets.trees`: ``y_tree_demo`` (two end effectors), ``nullspace_demo``.
 """
 
 from .base import Demo, View, css_class, int_slider, slider, toggle
@@ -23,6 +24,7 @@ from .chains import fk_demo, jacobian3d_demo, jacobian_demo, joint_sliders
 from .poses import pose_demo
 from .scalar import descent_demo, secant_demo, velocity_demo
 from .solvers import follow_demo, goal_sliders, ik_demo, ik_methods_demo
+from .trees import null_motion, nullspace_demo, y_tree_demo
 
 __all__ = [
     "Demo",
@@ -38,9 +40,12 @@ __all__ = [
     "jacobian3d_demo",
     "jacobian_demo",
     "joint_sliders",
+    "null_motion",
+    "nullspace_demo",
     "pose_demo",
     "secant_demo",
     "slider",
     "toggle",
     "velocity_demo",
+    "y_tree_demo",
 ]
