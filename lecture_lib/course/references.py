@@ -44,6 +44,11 @@ REMOVED: Mapping[str, tuple[str, ...]] = {
                        "lecture_lib.transforms:transform_direction", *_CHAIN_JACOBIAN),
     "05_ik_loop": ("lecture_lib.ik",),
     "06_beyond_inverse": ("lecture_lib.ik",),
+    "07_full_pose": ("lecture_lib.ik", "lecture_lib.tree", "lecture_lib.transforms:rotation_vector",
+                     "lecture_lib.transforms:_rotation_vector_one",
+                     "lecture_lib.chain:Chain.kinematics", "lecture_lib.chain:Chain.joint_axes",
+                     "lecture_lib.chain:Chain._orientation_rows", *_CHAIN_JACOBIAN),
+    "08_null_space": ("lecture_lib.ik", "lecture_lib.tree"),
 }
 
 #: Task -> names whose use in its function's source is the library's answer to it.
@@ -63,6 +68,14 @@ FLAGGED: Mapping[str, frozenset[str]] = {
     "solve_ik_loop": frozenset({"solve_ik", "solve_ik_batch", "descend", "with_restarts"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),
     "dls_step": frozenset({"step_dls", "solve_ik", "solve_ik_batch"}),
+    "orientation_rows": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
+                                   "jacobian_at", "joint_axes", "kinematics",
+                                   "_orientation_rows"}),
+    "orientation_error": frozenset({"rotation_vector", "_rotation_vector_one", "solve_ik",
+                                    "solve_ik_batch"}),
+    "null_space_projector": frozenset({"nullspace_projector", "null_step", "solve_ik",
+                                       "solve_ik_batch"}),
+    "null_motion": frozenset({"nullspace_projector", "null_step", "solve_ik", "solve_ik_batch"}),
 }
 
 #: Names that load code around the kernel's copy of the library; a note for the instructor.

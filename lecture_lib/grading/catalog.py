@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from . import arm_2d, beyond_inverse, finite_differences, ik_loop, jacobian_3d, scalar_descent
+from . import (arm_2d, beyond_inverse, finite_differences, full_pose, ik_loop, jacobian_3d,
+               null_space, scalar_descent)
 from .tasks import Task
 
 #: Exercise id -> its tasks, in the order the notebook asks for them.
 EXERCISES: Mapping[str, tuple[Task, ...]] = {
     module.EXERCISE: module.TASKS
     for module in (finite_differences, scalar_descent, arm_2d, jacobian_3d, ik_loop,
-                   beyond_inverse)
+                   beyond_inverse, full_pose, null_space)
 }
 
 
