@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ROOT / "exercises" / "source"
 FIXTURES = Path(__file__).parent / "fixtures" / "submissions"
 EXERCISE_IDS = ["01_finite_differences", "02_scalar_descent", "03_arm_2d", "04_jacobian_3d",
-                "05_ik_loop", "06_beyond_inverse"]
+                "05_ik_loop", "06_beyond_inverse", "07_full_pose", "08_null_space"]
 
 
 def namespace_of(path: Path) -> dict:
@@ -127,6 +127,10 @@ FIXTURE_MISTAKES = [
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
+    ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
+    ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
+    ("08_null_space_j_jplus", "null_space_projector", "J J⁺ instead of J⁺ J"),
+    ("08_null_space_moves_the_hand", "null_motion", "your ΔΦ moves the end effector"),
 ]
 
 
@@ -145,6 +149,14 @@ def test_mistake_fixtures_print_the_expected_hint(fixture, name, hint, capsys):
 
 
 STEP = "def descent_step(f, dfdx, x, goal, beta):\n    return {}\n"
+SKEW = "    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])\n"
+ERR = "def orientation_error(R_goal, R_e):\n    R = {}\n"
+LOG = (SKEW + "    c = np.clip((np.trace(R) - 1) / 2, -1, 1)\n"
+       "    theta = np.arctan2(np.linalg.norm(w), c)\n"
+       "    if c > 0:\n        return w * theta / np.linalg.norm(w) if theta > 1e-12 else w\n"
+       "    S = ((R + R.T) / 2 - c * np.eye(3)) / (1 - c)\n    k = int(np.argmax(np.diag(S)))\n"
+       "    a = S[:, k] / np.sqrt(S[k, k])\n    a = -a if a @ w < 0 else a\n"
+       "    return theta * a\n")
 FK = ("def fk_2d(phi, lengths):\n    l1, l2 = lengths\n    p1, p2 = phi\n"
       "    return np.array([{}, {}])\n")
 J2 = ("def jacobian_2d(phi, lengths):\n    l1, l2 = lengths\n    p1, p2 = phi\n"
@@ -205,6 +217,30 @@ MISTAKES = [
     ("dls_step", "def dls_step(J, de, damping):\n"
                  "    A = J.T @ J + damping**2 * np.eye(J.shape[1])\n"
                  "    return np.linalg.solve(A, J.T @ de)\n", None),  # the same step, other form
+    ("orientation_rows", "def orientation_rows(chain, phi):\n"
+                         "    return np.array([j.axis for j in chain.joints]).T * chain.is_hinge\n",
+     "not the local joint.axis"),
+    ("orientation_rows", "def orientation_rows(chain, phi):\n    W = chain.world_matrices(phi)\n"
+                         "    return np.array([(np.eye(4) if i == 0 else W[i - 1])[:3, :3] @ j.axis"
+                         " for i, j in enumerate(chain.joints)]).T\n", "a slider turns nothing"),
+    ("orientation_error", ERR.format("R_e @ R_goal.T") + LOG, "wrong sign"),
+    ("orientation_error", ERR.format("R_goal @ R_e.T")
+     + LOG.replace("return theta * a", "return np.degrees(theta) * a"), "degrees vs radians"),
+    ("orientation_error", ERR.format("R_goal @ R_e.T") + LOG.replace("return theta * a",
+                                                                    "return theta"),
+     "not only the angle"),
+    ("null_space_projector", "def null_space_projector(J):\n    return np.linalg.pinv(J) @ J\n",
+     "that is J⁺ J, the projector onto the motions that do move e"),
+    ("null_space_projector", "def null_space_projector(J):\n"
+                             "    return np.eye(J.shape[1]) - J.T @ J\n", "Jᵀ is not J⁺"),
+    ("null_space_projector", "def null_space_projector(J):\n    U, s, Vt = np.linalg.svd(J)\n"
+                             "    r = int(np.sum(s > 1e-10 * s[0]))\n"
+                             "    return np.eye(J.shape[1]) - Vt[:r].T @ Vt[:r]\n",
+     None),  # the same projector from the SVD, with its own rank cut-off
+    ("null_motion", "def null_motion(J, z):\n    return z\n", "that is z itself"),
+    ("null_motion", "def null_motion(J, z):\n    return 0 * z\n", "0 never moves the hand"),
+    ("null_motion", "def null_motion(J, z):\n"
+                    "    return np.linalg.pinv(J) @ J @ z\n", "the part of z that moves"),
 ]
 
 
@@ -244,6 +280,18 @@ def test_wrong_student_code_becomes_feedback(body, message, capsys):
     assert out.startswith("✗ jacobian_2d: 0 of 8 cases pass"), out
     assert message in out
     assert "debug" not in out
+
+
+def test_the_log_map_without_the_symmetric_part_fails_near_pi_in_the_hidden_cases():
+    code = (ERR.format("R_goal @ R_e.T") + SKEW
+            + "    theta = np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1))\n"
+            "    return w * theta / np.sin(theta) if theta > 1e-12 else w\n")
+    func = define(code)["orientation_error"]
+    assert check("orientation_error", func, quiet=True).passed  # fine away from θ = π
+    res = evaluate(get_task("orientation_error"), func, hidden=True,
+                   seed=hidden_seed("07_full_pose", "orientation_error"))
+    assert not res.passed and "almost π" in res.message
+    assert "hint: near θ = π, sin θ ≈ 0" in res.message, res.message
 
 
 def test_dividing_by_zero_in_the_transpose_step_is_named():

@@ -88,6 +88,13 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
      "forgot the parent transform"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
+    ("07_full_pose_wrong_frame", "orientation_error", "orientation_rows",
+     "R_eᵀ R_g is the turn in the end effector's own frame"),
+    ("07_full_pose_cross_in_rows", "orientation_rows", "orientation_error",
+     "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
+    ("08_null_space_j_jplus", "null_space_projector", "null_motion", "J J⁺ instead of J⁺ J"),
+    ("08_null_space_moves_the_hand", "null_motion", "null_space_projector",
+     "your ΔΦ moves the end effector"),
 ])
 def test_typical_mistakes_earn_partial_credit_and_named_feedback(graded, fixture, wrong, right,
                                                                  hint):

@@ -4,8 +4,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from . import (arm_2d, beyond_inverse, finite_differences, full_pose, ik_loop, jacobian_3d,
-               null_space, scalar_descent)
+from . import (
+    arm_2d,
+    beyond_inverse,
+    finite_differences,
+    full_pose,
+    ik_loop,
+    jacobian_3d,
+    null_space,
+    scalar_descent,
+)
 from .tasks import Task
 
 #: Exercise id -> its tasks, in the order the notebook asks for them.

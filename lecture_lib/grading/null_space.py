@@ -61,8 +61,8 @@ def projector_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         N, M = J.shape
         P = _projector(J)
         mistakes = {
-            "that is the identity minus J J⁺, which works on end-effector changes; the null "
-            "space is a set of joint motions, so use J⁺ J.": np.eye(N) - J @ Jp,
+            "J J⁺ instead of J⁺ J: I − J J⁺ works on end-effector changes (N×N); the null "
+            "space is a set of joint motions (M×M): I − J⁺ J.": np.eye(N) - J @ Jp,
             "that is J J⁺ without the identity, and in the wrong order: the projector is "
             "I − J⁺ J.": J @ Jp,
             "that is J⁺ J, the projector onto the motions that do move e; the null space is "
