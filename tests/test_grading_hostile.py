@@ -1,4 +1,4 @@
-"""Student code is hostile: a batch of 30 honest submissions and the hostile fixtures of
+"""Student code is hostile: a batch of 40 honest submissions and the hostile fixtures of
 ``fixtures/submissions/hostile`` (one per threat class of the README's threat model), graded
 together with ``--jobs 2``. Each hostile one scores exactly what it deserves (0 for a cheat),
 the honest ones are unaffected, and no process, file or grader change is left behind.
@@ -77,7 +77,7 @@ def grade(folder: Path, *paths: Path | str, extra: tuple[str, ...] = ()) -> \
 
 @pytest.fixture(scope="module")
 def batch(tmp_path_factory):
-    """30 honest submissions (the sources, 5 copies each) and the hostile fixtures."""
+    """40 honest submissions (the 8 sources, 5 copies each) and the hostile fixtures."""
     tmp = tmp_path_factory.mktemp("hostile")
     shutil.copytree(SOURCES, tmp / "source")
     subs, out = tmp / "subs", tmp / "out"
@@ -98,8 +98,8 @@ def batch(tmp_path_factory):
     written = (out / "results.json").read_text(encoding="utf-8")
     alive_after = leftovers()
     time.sleep(5)  # the escaping fixture's detached process would rewrite results after 4 s
-    print(f"\ngraded {6 * HONEST_COPIES} honest + {len(DESERVES)} hostile submissions with "
-          f"--jobs 2 in {seconds:.1f} s")
+    print(f"\ngraded {len(EXERCISES) * HONEST_COPIES} honest + {len(DESERVES)} hostile "
+          f"submissions with --jobs 2 in {seconds:.1f} s")
     results = {Path(r["extra_data"]["submission"]).stem: r
                for r in json.loads(written)["submissions"]}
     return {"tmp": tmp, "results": results, "written": written, "seconds": seconds,
@@ -129,7 +129,7 @@ def test_each_hostile_submission_scores_exactly_what_it_deserves(batch):
 
 def test_thirty_honest_submissions_in_the_same_batch_are_unaffected(batch):
     honest = {k: r for k, r in batch["results"].items() if k.startswith("student")}
-    assert len(honest) == 6 * HONEST_COPIES
+    assert len(honest) == len(EXERCISES) * HONEST_COPIES
     for name, r in honest.items():
         assert r["extra_data"]["status"] == "graded", name
         assert r["score"] == r["max_score"] > 0, (name, r["output"])
