@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 from .. import plotting
 from .._validation import FloatArray
 from ..chain import Chain, planar_arm
-from ..ik import default_phi0, solve_ik
+from ..ik import METHODS, default_phi0, solve_ik
 from .base import (
     Demo,
     View,
@@ -34,7 +34,8 @@ if TYPE_CHECKING:
     from ..ik import IKResult
 
 #: The methods the demos offer, in the order of their colors.
-DEMO_METHODS = tuple(plotting.METHOD_COLORS)
+#: The methods the demos offer: the lecture's J⁻¹ and its four stand-ins of notebook 10.
+DEMO_METHODS = METHODS
 
 
 def goal_sliders(goal: ArrayLike, lo: ArrayLike, hi: ArrayLike, *, css: str = "goal_{}",
