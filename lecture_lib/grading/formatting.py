@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._format import format_array
 from .tasks import Case, Named
 
 
@@ -23,10 +24,8 @@ def fmt(value: object, width: int = 72) -> str:
                                          and all(isinstance(v, (int, float, np.number))
                                                  for v in value)):
         try:
-            arr = np.asarray(value, dtype=float) + 0.0  # no "-0.0000"
-            text = np.array2string(arr, precision=4, suppress_small=True, separator=", ",
-                                   max_line_width=width, threshold=24, floatmode="fixed")
-            text = " ".join(text.split())
+            text = " ".join(format_array(value, 4, fixed=True, width=width,
+                                         threshold=24).split())
         except (TypeError, ValueError):
             text = repr(value)
     elif isinstance(value, (float, np.floating)):
