@@ -227,6 +227,22 @@ def rpy_rotation(rpy: ArrayLike) -> FloatArray:
             @ rotation((1, 0, 0), roll))[:3, :3]
 
 
+def rpy_angles(R: ArrayLike) -> FloatArray:
+    """The roll, pitch, yaw of a rotation: the inverse of :func:`rpy_rotation`, with pitch
+    in [−π/2, π/2] (at pitch ±π/2 roll and yaw turn about one axis; yaw takes it all).
+
+    Examples
+    --------
+    >>> np.round(rpy_angles(rpy_rotation([0.3, -0.4, 1.1])), 12) + 0.0
+    array([ 0.3, -0.4,  1.1])
+    """
+    M = as_rotation("R", R)
+    pitch = float(np.arcsin(np.clip(-M[2, 0], -1.0, 1.0)))
+    roll = float(np.arctan2(M[2, 1], M[2, 2]))
+    yaw = float(np.arctan2(M[1, 0], M[0, 0]))
+    return np.array([roll, pitch, yaw])
+
+
 _axis_rotation = rotation  # goal_frame's argument `rotation` hides the function
 
 

@@ -13,7 +13,7 @@ from ..chain import Chain
 from ..ik import solve_ik
 from ..plotting.frames import draw_frame, update_frame
 from ..robots import ur5
-from ..transforms import goal_frame, rotation_vector
+from ..transforms import goal_frame, rotation_vector, rpy_angles
 from .base import Demo, View, check_chain, pose, slider, vector_text
 
 _ANGLES = ("roll", "pitch", "yaw")
@@ -72,7 +72,7 @@ def pose_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                                round(float(base[k] - reach), 2), round(float(base[k] + reach), 2),
                                description=f"g_{axis}")
         for k, axis in enumerate("xyz")}
-    rpy0 = _rpy(T0[:3, :3])
+    rpy0 = rpy_angles(T0[:3, :3])
     for name, angle in zip(_ANGLES, rpy0, strict=True):
         controls[name] = slider(name, round(float(angle), 2), -3.14, 3.14, description=name)
     memory: dict[str, FloatArray] = {"position": start, "pose": start}
@@ -89,21 +89,9 @@ def pose_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
             T = arm.end_frame(r.phi)
             update_frame(artists["frames"][k], T)
             update_frame(artists["goals"][k], goal)
-            turn = np.linalg.norm(_turn(goal[:3, :3], T[:3, :3]))
+            turn = np.linalg.norm(rotation_vector(goal[:3, :3] @ T[:3, :3].T))  # R_g R_eᵀ
             lines.append(f"<code>{key:>8}: {r.status:<11} |g - e| = {r.error:.1e}, "
                          f"angle to turn = {turn:.3f} rad, phi = {vector_text(r.phi, 2)}</code>")
         return "<br>".join(lines), {"goal": goal, **results}
 
     return Demo(fig, artists, controls, update, title=title)
-
-
-def _turn(R_goal: FloatArray, R_e: FloatArray) -> FloatArray:
-    return rotation_vector(R_goal @ R_e.T)
-
-
-def _rpy(R: FloatArray) -> FloatArray:
-    """Roll, pitch, yaw of R = R_z(yaw) R_y(pitch) R_x(roll) (pitch in [-π/2, π/2])."""
-    pitch = float(np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)))
-    roll = float(np.arctan2(R[2, 1], R[2, 2]))
-    yaw = float(np.arctan2(R[1, 0], R[0, 0]))
-    return np.array([roll, pitch, yaw])
