@@ -373,20 +373,28 @@ def test_fuzz_constructors():
 
 # --- kinematics and the limit helpers --------------------------------------------------------
 @st.composite
-def chains(draw):
+def some_chains(draw, kinds, lengths, links, limit, robots, joints_range, wide_joint):
+    """(chain, wide): a planar arm, a reference robot or a random hinge/slider chain; "wide"
+    gives one hinge limits so wide that sampling a pose (a restart) could overflow (a
+    slider's travel beyond LARGEST is refused by Chain: see test_huge_slider_limits)."""
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-    kind = draw(st.sampled_from(["random", "random", "planar", "robot", "wide"]))
+    kind = draw(st.sampled_from(kinds))
     if kind == "planar":
-        return ll.planar_arm(list(rng.uniform(0.2, 1.5, size=int(rng.integers(1, 5)))),
-                             limits=None if rng.random() < 0.5 else (-2.0, 2.0)), False
+        return ll.planar_arm(list(rng.uniform(*lengths, size=int(rng.integers(*links)))),
+                             limits=None if rng.random() < 0.5 else (-limit, limit)), False
     if kind == "robot":
-        return ll.robots.ROBOTS[draw(st.sampled_from(sorted(ll.robots.ROBOTS)))](), False
-    joints = [valid_joint(rng) for _ in range(int(rng.integers(1, 6)))]
-    if kind == "wide":  # a hinge's limits so wide that a sample's range overflows (a
-        # slider's travel beyond LARGEST is refused by Chain: see test_huge_slider_limits)
-        joints[0] = ll.Hinge(offset=joints[0].offset, axis=joints[0].axis,
-                             limits=draw(st.sampled_from(EXTREME_LIMITS)))
+        return ll.robots.ROBOTS[draw(st.sampled_from(robots))](), False
+    joints = [valid_joint(rng) for _ in range(int(rng.integers(*joints_range)))]
+    if kind == "wide":
+        joint = joints[wide_joint]
+        joints[wide_joint] = ll.Hinge(offset=joint.offset, axis=joint.axis,
+                                      limits=draw(st.sampled_from(EXTREME_LIMITS)))
     return ll.Chain(joints, tip=rng.normal(size=3)), kind == "wide"
+
+
+def chains():
+    return some_chains(["random", "random", "planar", "robot", "wide"], (0.2, 1.5), (1, 5),
+                       2.0, sorted(ll.robots.ROBOTS), (1, 6), 0)
 
 
 @settings(FUZZ, max_examples=1700)
@@ -621,21 +629,9 @@ def test_fuzz_derivatives_and_descent():
 
 
 # --- the solvers ------------------------------------------------------------------------------
-@st.composite
-def solver_chains(draw):
-    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-    kind = draw(st.sampled_from(["planar", "random", "random", "robot", "wide"]))
-    if kind == "planar":
-        return ll.planar_arm(list(rng.uniform(0.3, 1.2, size=int(rng.integers(2, 4)))),
-                             limits=None if rng.random() < 0.5 else (-2.5, 2.5)), False
-    if kind == "robot":
-        name = draw(st.sampled_from(["puma560", "stanford", "cobra600", "ur5"]))
-        return ll.robots.ROBOTS[name](), False
-    joints = [valid_joint(rng) for _ in range(int(rng.integers(2, 5)))]
-    if kind == "wide":  # a hinge's limits so wide that sampling a restart could overflow
-        joints[-1] = ll.Hinge(offset=joints[-1].offset, axis=joints[-1].axis,
-                              limits=draw(st.sampled_from(EXTREME_LIMITS)))
-    return ll.Chain(joints, tip=rng.normal(size=3)), kind == "wide"
+def solver_chains():
+    return some_chains(["planar", "random", "random", "robot", "wide"], (0.3, 1.2), (2, 4),
+                       2.5, ["puma560", "stanford", "cobra600", "ur5"], (2, 5), -1)
 
 
 def default_start(chain):
