@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .._format import format_array
@@ -33,6 +35,14 @@ def fmt(value: object, width: int = 72) -> str:
     else:
         text = repr(value)
     return text if len(text) <= 3 * width else text[: 3 * width - 3] + "..."
+
+
+def show_chain(chain: Any, phi: object, joints: str) -> str:
+    """A chain and pose as feedback prints them: ``chain with 3 hinges: offsets = ...``."""
+    return (f"chain with {chain.dof} {joints}: offsets = "
+            f"{fmt(np.array([j.offset for j in chain.joints]))}, axes = "
+            f"{fmt(np.array([j.axis for j in chain.joints]))}, tip = {fmt(chain.tip)}; "
+            f"phi = {fmt(phi)}")
 
 
 def show_inputs(case: Case) -> str:

@@ -7,7 +7,7 @@ import numpy as np
 
 from ..chain import Chain, Hinge, Slider
 from ..transforms import rotation_from_vector, rotation_vector
-from .formatting import fmt
+from .formatting import show_chain
 from .tasks import Case, FloatArray, Task, case_label
 
 EXERCISE = "07_full_pose"
@@ -75,10 +75,7 @@ def rows_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
             "shape (3, M).": rows.T,
         }
         kinds = ", ".join("hinge" if h else "slider" for h in hinge)
-        shown = (f"chain with {chain.dof} joints ({kinds}): offsets = "
-                 f"{fmt(np.array([j.offset for j in chain.joints]))}, axes = "
-                 f"{fmt(np.array([j.axis for j in chain.joints]))}, tip = {fmt(chain.tip)}; "
-                 f"phi = {fmt(phi)}")
+        shown = show_chain(chain, phi, f"joints ({kinds})")
         cases.append(Case(case_label(i, 2), {"chain": chain, "phi": phi}, rows, mistakes, about,
                           shown=shown))
     return cases

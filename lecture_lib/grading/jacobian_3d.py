@@ -8,7 +8,7 @@ import numpy as np
 
 from ..chain import Chain, Hinge
 from ..transforms import rotation, transform_direction, transform_point, translation
-from .formatting import fmt
+from .formatting import fmt, show_chain
 from .tasks import Case, FloatArray, Task, case_label
 
 #: ``parent_of(W, i)``: the world matrix a joint's offset and axis are taken in.
@@ -133,10 +133,7 @@ def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
                 _columns(chain, phi, _parent, lever=False),
             "your J is transposed: it has one column per joint, shape (3, M).": J.T,
         }
-        shown = (f"chain with {chain.dof} hinges: offsets = "
-                 f"{fmt(np.array([j.offset for j in chain.joints]))}, axes = "
-                 f"{fmt(np.array([j.axis for j in chain.joints]))}, tip = {fmt(chain.tip)}; "
-                 f"phi = {fmt(phi)}")
+        shown = show_chain(chain, phi, "hinges")
         cases.append(Case(case_label(i, 2), {"chain": chain, "phi": phi}, J, mistakes, about,
                           shown=shown))
     return cases
