@@ -13,7 +13,16 @@ import pytest
 from lecture_lib.course.grade import checks_of, identify, identity, load_tests
 from lecture_lib.course.grade.notebook import outcomes_of
 from lecture_lib.course.references import flagged_calls, suspicious_names
-from lecture_lib.grading import EXERCISES, TASKS, check, evaluate, get_task, recording
+from lecture_lib.grading import (
+    EXERCISES,
+    TASKS,
+    check,
+    check_case,
+    evaluate,
+    get_task,
+    recording,
+    score,
+)
 from lecture_lib.grading.compare import Opaque, as_answer
 from lecture_lib.grading.running import CheckTimeout, time_limit
 
@@ -350,14 +359,43 @@ def test_as_answer_explains_scalars():
     assert why == "" and arr.dtype == float
 
 
-def test_recording_and_raising_for_nbgrader(monkeypatch):
+def test_check_returns_its_result_and_score_adds_the_checks_up(capsys):
     wrong = define("def fk_2d(phi, lengths):\n    return np.zeros(2)\n")["fk_2d"]
     with recording() as results:
-        check("fk_2d", wrong, quiet=True)
-    assert len(results) == 1 and not results[0].passed
-    monkeypatch.setenv("LECTURE_LIB_CHECK_RAISES", "1")
-    with pytest.raises(AssertionError, match="fk_2d"):
-        check("fk_2d", wrong, quiet=True)
+        res = check("fk_2d", wrong)
+    assert results == [res] and not res.passed and res.n_cases == 8
+    assert capsys.readouterr().out.startswith("✗ fk_2d: 0 of 8 cases pass")
+    assert score("fk_2d") == 0.0 and "0 of 1 point" in score("fk_2d")._repr_markdown_()
+    ns = define("def fk_2d(phi, lengths):\n    return np.array([lengths[0] + lengths[1], 0.0])\n")
+    res = check("fk_2d", ns["fk_2d"], quiet=True)  # right only for the arm stretched along x
+    assert not capsys.readouterr().out and sum(res.passes) == res.n_passed >= 1
+    assert score("fk_2d") == round(res.n_passed / res.n_cases, 2)  # all the weight: visible
+    hidden = check("fk_2d", ns["fk_2d"], hidden=True, seed=5, quiet=True)
+    halves = round(0.5 * res.fraction, 2) + round(0.5 * hidden.fraction, 2)
+    assert score("fk_2d") == round(halves, 2)
+    assert repr(score("fk_2d")) == repr(float(score("fk_2d")))  # what nbgrader reads
+
+
+def test_check_case_fails_case_by_case_and_runs_the_check_once():
+    calls = []
+
+    def fk_2d(phi, lengths):
+        calls.append(1)
+        return np.array([lengths[0] + lengths[1], 0.0])
+
+    res = check("fk_2d", fk_2d, quiet=True)
+    n_calls = len(calls)
+    first = res.passes.index(False)
+    with pytest.raises(AssertionError, match=r"\d of 8 cases pass"):
+        check_case("fk_2d", fk_2d, first)
+    with pytest.raises(AssertionError, match="fails too"):
+        check_case("fk_2d", fk_2d, res.passes.index(False, first + 1))
+    check_case("fk_2d", fk_2d, res.passes.index(True))
+    assert len(calls) == n_calls  # reused the result of the check above
+    with pytest.raises(ValueError, match="index must be a case of the check of fk_2d, 0 to 7"):
+        check_case("fk_2d", fk_2d, 8)
+    with pytest.raises(AssertionError, match="expected a function"):
+        check_case("fk_2d", None, 0)
 
 
 # --- the grader's own parts: test plans, identity, replies, the library's answers ----------

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import nbformat
@@ -9,6 +10,7 @@ import pytest
 
 from lecture_lib.course.release import (
     autograder,
+    checksum,
     leaks,
     main,
     release,
@@ -73,7 +75,7 @@ def test_sources_mark_solutions_and_hidden_tests_for_nbgrader_and_otter(path):
         assert "    # BEGIN SOLUTION\n" in sol.source and sol.source.endswith("    # END SOLUTION")
         assert sol.metadata["nbgrader"]["solution"] is True
         assert test.source.startswith(f'check("{name}", {name})\n# BEGIN HIDDEN TESTS\n')
-        assert test.source.endswith("# END HIDDEN TESTS")
+        assert test.source.endswith(f'# END HIDDEN TESTS\nscore("{name}")')
         assert test.metadata["nbgrader"]["grade_id"] == f"test_{name}"
         assert test.metadata["nbgrader"]["points"] == get_task(name).weight
     for cell in nb.cells:  # committed without outputs
@@ -83,26 +85,43 @@ def test_sources_mark_solutions_and_hidden_tests_for_nbgrader_and_otter(path):
 @pytest.mark.parametrize("path", RELEASED, ids=lambda p: p.stem)
 def test_student_notebooks_have_stubs_and_no_answers(path):
     text = path.read_text(encoding="utf-8")
-    for word in ("BEGIN SOLUTION", "END SOLUTION", "HIDDEN TESTS", "hidden=True", "nbgrader"):
+    for word in ("BEGIN SOLUTION", "END SOLUTION", "HIDDEN TESTS", "hidden=True"):
         assert word not in text
     nb = nbformat.read(path, as_version=4)
     assert nb.metadata["lecture_lib"] == {"exercise": path.stem}
     for name in (t.name for t in EXERCISES[path.stem]):
         (sol,) = [c for c in nb.cells if c.source.startswith(f"def {name}(")]
-        assert sol.source.endswith('"""\n    raise NotImplementedError()')
-        assert any(c.source == f'check("{name}", {name})' for c in nb.cells)
+        assert sol.source.endswith('"""\n    # YOUR CODE HERE\n    raise NotImplementedError()')
+        assert any(c.source == f'check("{name}", {name})\nscore("{name}")' for c in nb.cells)
     assert all(c.get("outputs", []) == [] for c in nb.cells)
+
+
+@pytest.mark.parametrize("path", RELEASED, ids=lambda p: p.stem)
+def test_student_notebooks_keep_nbgrader_metadata_checksums_and_locks(path):
+    """What nbgrader's generate_assignment writes (tests/test_graders_external.py compares
+    the two cell for cell), so that nbgrader autogrades a kit notebook as its own."""
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        meta = cell.metadata["nbgrader"]
+        assert meta["cell_type"] == cell.cell_type
+        assert meta["checksum"] == checksum(cell)
+        assert cell.metadata["deletable"] is False
+        assert cell.metadata.get("editable", True) is bool(meta["solution"])
+    tampered = copy.deepcopy(nb.cells[1])
+    tampered.source += "\n"
+    assert checksum(tampered) != nb.cells[1].metadata["nbgrader"]["checksum"]
 
 
 def test_strip_source_keeps_indentation_and_the_visible_test():
     src = ("def f(x):\n    y = 1\n    # BEGIN SOLUTION\n    y = 2 * x\n    # END SOLUTION\n"
            "    return y\n")
-    assert strip_source(src) == "def f(x):\n    y = 1\n    raise NotImplementedError()\n" \
-                                "    return y"
+    assert strip_source(src) == ("def f(x):\n    y = 1\n    # YOUR CODE HERE\n"
+                                 "    raise NotImplementedError()\n    return y")
     two = "# BEGIN SOLUTION\na = 1\n# END SOLUTION\nb = 2\n# BEGIN SOLUTION\nc = 3\n# END SOLUTION"
-    assert strip_source(two) == "raise NotImplementedError()\nb = 2\nraise NotImplementedError()"
+    stub = "# YOUR CODE HERE\nraise NotImplementedError()"
+    assert strip_source(two) == f"{stub}\nb = 2\n{stub}"
     md = "Why?\n\n# BEGIN SOLUTION\nBecause.\n# END SOLUTION"
-    assert strip_source(md, "markdown") == "Why?\n\n_Write your answer here._"
+    assert strip_source(md, "markdown") == "Why?\n\nYOUR ANSWER HERE"
 
 
 @pytest.mark.parametrize("src", [

@@ -2,7 +2,9 @@
 
 - ``lecture_lib.course.grade``: the autograder (``ik-grade``, Gradescope JSON and CSV);
 - ``lecture_lib.course.release``: the student notebooks from the instructor sources
-  (``ik-release``);
+  (``ik-release``), as nbgrader releases them (``markers``: the markers and stubs);
+- ``lecture_lib.course.tools``: the exercises for nbgrader and otter-grader
+  (``ik-release --nbgrader DIR``, ``--otter DIR``);
 - ``lecture_lib.course.slides``: offline reveal.js decks of the notebooks (``ik-slides``);
 - ``lecture_lib.course.harness``: what the autograder runs inside a submission's kernel
   (a jailed, unprivileged process that only answers the grader's requests);

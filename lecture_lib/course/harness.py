@@ -200,8 +200,12 @@ def _import_everything(exercise: str) -> dict[str, Any]:
         """While grading, the grader runs the checks itself: this one does nothing."""
         print(f"(check({name!r}) is run by the grader)")
 
-    lecture_lib.grading.check = check
-    sys.modules["lecture_lib.grading.checking"].check = check  # type: ignore[attr-defined]
+    def score(name: object) -> None:
+        """While grading, the grader adds up the points itself: this shows nothing."""
+
+    for module in (lecture_lib.grading, sys.modules["lecture_lib.grading.checking"]):
+        module.check = check  # type: ignore[attr-defined]
+        module.score = score  # type: ignore[attr-defined]
     import linecache
     linecache.clearcache()
     return {"np": np}

@@ -15,9 +15,11 @@ way nbgrader and otter-grader read them::
     check("fk_2d", fk_2d, hidden=True, seed=1234)
     # END HIDDEN TESTS
 
-The student version ``exercises/NN_name.ipynb`` has every solution block replaced by
+The student version ``exercises/NN_name.ipynb`` is what nbgrader's ``generate_assignment``
+releases: every solution block replaced by ``# YOUR CODE HERE`` and
 ``raise NotImplementedError()`` (at the block's indentation), every hidden-test block
-removed, outputs and execution counts cleared, and nbgrader's cell metadata dropped.
+removed, outputs and execution counts cleared, and nbgrader's cell metadata kept with the
+checksums and locks nbgrader adds, so that ``nbgrader autograde`` grades it as its own.
 ``--check`` writes nothing and exits 1 if a committed student notebook differs from what
 the sources give (drift). The sources are ``--source DIR``, or ``./exercises/source`` when run
 at the course root; the student notebooks go to ``--out DIR``, by default the folder that
@@ -28,97 +30,86 @@ from __future__ import annotations
 
 import argparse
 import copy
+import hashlib
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 import nbformat
 
+from . import tools
 from .folders import course_folder
+from .markers import (
+    BEGIN_HIDDEN,
+    BEGIN_SOLUTION,
+    END_HIDDEN,
+    END_SOLUTION,
+    is_marker,
+    strip_source,
+    to_text,
+)
 
-BEGIN_SOLUTION, END_SOLUTION = "BEGIN SOLUTION", "END SOLUTION"
-BEGIN_HIDDEN, END_HIDDEN = "BEGIN HIDDEN TESTS", "END HIDDEN TESTS"
-CODE_STUB = "raise NotImplementedError()"
-MARKDOWN_STUB = "_Write your answer here._"
 #: Notebook metadata a student version keeps.
 KEEP_METADATA = ("kernelspec", "language_info", "lecture_lib")
 
 
-def _is_marker(line: str, marker: str) -> bool:
-    return line.strip().lstrip("#").strip() == marker
+def _nbgrader(cell: nbformat.NotebookNode) -> dict[str, object] | None:
+    meta = cell.metadata.get("nbgrader")
+    return meta if isinstance(meta, dict) else None
 
 
-def strip_source(source: str, cell_type: str = "code", where: str = "cell") -> str:
-    """The student version of one cell's text.
+def checksum(cell: nbformat.NotebookNode) -> str:
+    """nbgrader's checksum of a cell (``nbgrader.utils.compute_checksum``).
 
-    Parameters
-    ----------
-    source : str
-        The instructor's cell text.
-    cell_type : {"code", "markdown"}
-    where : str
-        Names the cell in error messages.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> print(strip_source("def f(x):\\n    # BEGIN SOLUTION\\n    return 2 * x\\n"
-    ...                    "    # END SOLUTION"))
-    def f(x):
-        raise NotImplementedError()
-    >>> print(strip_source("check('f', f)\\n# BEGIN HIDDEN TESTS\\ncheck('f', f, hidden=True)\\n"
-    ...                    "# END HIDDEN TESTS"))
-    check('f', f)
+    An md5 of the text, the cell type, whether it is a grade, solution and locked cell, its
+    ``grade_id`` and (grade cells) its points: nbgrader compares it to tell an unanswered
+    cell and an edited locked one.
     """
-    out, state = [], None
-    for number, line in enumerate(source.splitlines(), start=1):
-        if state is None:
-            if _is_marker(line, BEGIN_SOLUTION):
-                indent = line[: len(line) - len(line.lstrip())]
-                out.append(indent + (CODE_STUB if cell_type == "code" else MARKDOWN_STUB))
-                state = END_SOLUTION
-            elif _is_marker(line, BEGIN_HIDDEN):
-                state = END_HIDDEN
-            elif _is_marker(line, END_SOLUTION) or _is_marker(line, END_HIDDEN):
-                raise ValueError(f"{where}, line {number}: {line.strip()!r} without its BEGIN")
-            else:
-                out.append(line)
-        elif _is_marker(line, state):
-            state = None
-        elif _is_marker(line, BEGIN_SOLUTION) or _is_marker(line, BEGIN_HIDDEN):
-            raise ValueError(f"{where}, line {number}: {line.strip()!r} inside another block")
-    if state is not None:
-        raise ValueError(f"{where}: a block is not closed (missing '# {state}')")
-    while out and not out[-1].strip():
-        out.pop()
-    return "\n".join(out)
+    meta = _nbgrader(cell) or {}
+    grade, solution = bool(meta.get("grade", False)), bool(meta.get("solution", False))
+    locked = False if solution else (True if grade else bool(meta.get("locked", False)))
+    parts = [cell.source, cell.cell_type, str(grade), str(solution), str(locked),
+             str(meta["grade_id"])]
+    if grade:
+        parts.append(str(float(meta["points"])))  # type: ignore[arg-type]
+    return hashlib.md5("".join(parts).encode("utf-8")).hexdigest()
+
+
+def _lock(cell: nbformat.NotebookNode) -> None:
+    """nbgrader's ``LockCells``: solution cells undeletable, locked ones also uneditable."""
+    meta = _nbgrader(cell) or {}
+    grade, solution = meta.get("grade", False), meta.get("solution", False)
+    if solution:
+        cell.metadata["deletable"] = False
+    elif grade or meta.get("locked", False):
+        cell.metadata["deletable"] = False
+        cell.metadata["editable"] = False
 
 
 def student_version(nb: nbformat.NotebookNode,
                     name: str = "notebook") -> nbformat.NotebookNode:
-    """The released notebook: solutions stubbed, hidden tests gone, outputs cleared."""
+    """The released notebook, as nbgrader releases it: solutions stubbed, hidden tests
+    gone, outputs cleared, cells locked and checksummed."""
     nb = copy.deepcopy(nb)
     for i, cell in enumerate(nb.cells):
         where = f"{name}, cell {i} ({cell.get('id', '?')})"
+        if _nbgrader(cell) is not None:
+            _lock(cell)
         if cell.cell_type in ("code", "markdown"):
             cell.source = strip_source(cell.source, cell.cell_type, where)
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
-        for key in ("nbgrader", "execution", "otter"):
+        for key in ("execution", "otter"):
             cell.metadata.pop(key, None)
+        meta = _nbgrader(cell)
+        if meta is not None and (meta.get("grade") or meta.get("solution")
+                                 or meta.get("locked")):  # nbgrader's ComputeChecksums
+            meta["checksum"] = checksum(cell)
+            meta["cell_type"] = cell.cell_type
     nb.metadata = nbformat.NotebookNode(
         {k: v for k, v in nb.metadata.items() if k in KEEP_METADATA})
     return nb
-
-
-def to_text(nb: nbformat.NotebookNode) -> str:
-    """The notebook as the exact text that is committed (nbformat's JSON, newline at the end)."""
-    text = str(nbformat.writes(nb))
-    return text if text.endswith("\n") else text + "\n"
 
 
 def release(source_dir: Path | str | None = None, out_dir: Path | str | None = None,
@@ -207,9 +198,9 @@ def secrets_of(source_dir: Path) -> set[str]:
         for cell in nbformat.read(src, as_version=4).cells:
             block: list[str] | None = None
             for line in cell.source.splitlines():
-                if _is_marker(line, BEGIN_SOLUTION) or _is_marker(line, BEGIN_HIDDEN):
+                if is_marker(line, BEGIN_SOLUTION) or is_marker(line, BEGIN_HIDDEN):
                     block = []
-                elif _is_marker(line, END_SOLUTION) or _is_marker(line, END_HIDDEN):
+                elif is_marker(line, END_SOLUTION) or is_marker(line, END_HIDDEN):
                     text = " ".join(" ".join(block or []).split())
                     if len(text) >= 12:
                         found.add(text)
@@ -307,8 +298,22 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="instead, build a Gradescope autograder folder here for "
                              "--exercise (with its sources)")
     parser.add_argument("--exercise", default=None, help="the exercise of --autograder")
+    parser.add_argument("--nbgrader", type=Path, default=None,
+                        help="instead, write an nbgrader course folder here: "
+                             "nbgrader_config.py and source/<exercise>/<exercise>.ipynb")
+    parser.add_argument("--otter", type=Path, default=None,
+                        help="instead, write the otter-grader source of every exercise here, "
+                             "for otter assign")
     args = parser.parse_args(argv)
     try:
+        if args.nbgrader is not None or args.otter is not None:
+            if args.nbgrader is not None:
+                print(f"wrote the nbgrader course to "
+                      f"{tools.nbgrader_course(args.nbgrader, args.source)}")
+            if args.otter is not None:
+                for path in tools.otter_sources(args.otter, args.source):
+                    print(f"wrote {path}")
+            return 0
         if args.kit is not None:
             print(f"wrote the student kit to {student_kit(args.kit, args.source)}")
             return 0

@@ -16,9 +16,9 @@ with a time limit), ``compare`` (answers, shapes, tolerances), ``formatting`` an
 """
 
 from .catalog import EXERCISES, TASKS, get_task
-from .checking import check, evaluate, recording
+from .checking import check, check_case, evaluate, recording, score
 from .feedback import CheckResult
 from .tasks import Case, Named, Task
 
-__all__ = ["EXERCISES", "TASKS", "Case", "CheckResult", "Named", "Task", "check", "evaluate",
-           "get_task", "recording"]
+__all__ = ["EXERCISES", "TASKS", "Case", "CheckResult", "Named", "Task", "check", "check_case",
+           "evaluate", "get_task", "recording", "score"]

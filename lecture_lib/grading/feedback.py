@@ -32,6 +32,9 @@ class CheckResult:
     message : str
         The feedback, as :func:`~lecture_lib.grading.check` prints it.
     seconds : float
+    passes : tuple of bool
+        Case by case, whether it passed (``n_cases`` entries; a case that did not run, after
+        a timeout or ``NotImplementedError``, did not pass).
     """
 
     name: str
@@ -41,6 +44,11 @@ class CheckResult:
     hidden: bool
     message: str
     seconds: float = 0.0
+    passes: tuple[bool, ...] = ()
+
+    def __repr__(self) -> str:
+        return (f"CheckResult({self.name!r}{', hidden' if self.hidden else ''}: "
+                f"{self.n_passed} of {self.n_cases} cases pass)")
 
     @property
     def fraction(self) -> float:
@@ -116,11 +124,14 @@ def judge(task: Task, cases: Sequence[Case], outcomes: Sequence[Outcome], *,
     head = _head(task, hidden)
     n = len(cases)
 
+    passes = [False] * n
+
     def result(passed: bool, n_passed: int, message: str) -> CheckResult:
-        return CheckResult(task.name, passed, n_passed, n, hidden, message, seconds)
+        return CheckResult(task.name, passed, n_passed, n, hidden, message, seconds,
+                           tuple(passes))
 
     n_passed, failures = 0, []
-    for case, outcome in zip(cases, outcomes, strict=False):
+    for i, (case, outcome) in enumerate(zip(cases, outcomes, strict=False)):
         if outcome.kind == "not_implemented":
             return result(False, 0, (
                 f"✗ {head}: not written yet. Replace `raise NotImplementedError()` "
@@ -137,6 +148,7 @@ def judge(task: Task, cases: Sequence[Case], outcomes: Sequence[Outcome], *,
                    else _verdict(task, case, outcome.value))
         if verdict is None:
             n_passed += 1
+            passes[i] = True
         else:
             failures.append((case, verdict))
     if len(outcomes) < n and not failures:  # only if the outcomes were cut short

@@ -34,6 +34,8 @@ class Options:
     submission_timeout: float = 600.0
     exercise: str | None = None
     sandbox: bool = True
+    #: ``"drawn"``: hidden cases from a secret drawn at start; ``"as-written"``: the seeds alone
+    hidden_seeds: str = "drawn"
 
 
 def source_folder(given: Path | None, exercises: Iterable[str]) -> Path:
@@ -86,6 +88,8 @@ def grade_all(paths: Iterable[Path | str], options: Options, jobs: int | None = 
         os.chmod(tmp, 0o711)
         ctx = Context(codes, library, Path(tmp), options.cell_timeout,
                       options.submission_timeout, sandbox=options.sandbox)
+        if options.hidden_seeds == "as-written":
+            ctx.secret = None  # the hidden cases nbgrader and otter-grader draw
 
         def one(path: Path) -> Result:
             start = time.perf_counter()
@@ -127,6 +131,11 @@ def parser() -> argparse.ArgumentParser:
                    help="seconds for a whole submission, a last resort (default 600)")
     p.add_argument("--jobs", type=int, default=None,
                    help="submissions graded at once (default: 2, or 1 on one core)")
+    p.add_argument("--hidden-seeds", choices=("drawn", "as-written"), default="drawn",
+                   help="drawn (default): hidden cases from the sources' seeds mixed with a "
+                        "secret drawn at start, new every run; as-written: from the sources' "
+                        "seeds alone, as nbgrader and otter-grader run them (the same cases "
+                        "every run, which anyone who has read the sources can predict)")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.add_argument("--no-sandbox", action="store_true",
                    help="run kernels as this user, without namespaces or jail (what a grader "
@@ -175,7 +184,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"ik-grade: isolation: {describe_platform(not args.no_sandbox)}", file=sys.stderr)
     start = time.perf_counter()
     options = Options(source, args.cell_timeout, args.submission_timeout, args.exercise,
-                      sandbox=not args.no_sandbox)
+                      sandbox=not args.no_sandbox, hidden_seeds=args.hidden_seeds)
     results = grade_all(paths, options, jobs=args.jobs)
     not_enforced = sorted({m for r in results for m in r["extra_data"].get("not_enforced", [])})
     if not_enforced:

@@ -24,7 +24,7 @@ from typing import Any
 import nbformat
 import numpy as np
 
-from ...grading import EXERCISES, Named, Task
+from ...grading import EXERCISES, Named, Task, get_task
 from ...grading.compare import Opaque
 from ...grading.feedback import CheckResult, judge
 from ...grading.running import MAX_SENT, Outcome
@@ -84,10 +84,14 @@ class Context:
     limits: Limits = field(default_factory=Limits)
     #: ``False``: no uid, namespaces or jail, what a grader that is not root may get at worst
     sandbox: bool = True
-    secret: bytes = field(default_factory=lambda: os.urandom(16))
+    #: ``None``: the sources' seeds as written (``--hidden-seeds as-written``)
+    secret: bytes | None = field(default_factory=lambda: os.urandom(16))
 
     def hidden_seed(self, task: str, seed: int | None) -> int:
-        """The seed of a hidden check: the source's seed mixed with this run's secret."""
+        """The seed of a hidden check: the source's seed mixed with this run's secret (or,
+        without a secret, the source's seed, as nbgrader and otter-grader use it)."""
+        if self.secret is None:
+            return case_seed(get_task(task), True, seed)
         digest = hashlib.sha256(self.secret + f"{task}:{seed}".encode()).digest()
         return int.from_bytes(digest[:4], "little")
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from ...grading import EXERCISES, Task
+from ...grading.scoring import part_points
 
 #: One submission's result, or one of its ``tests[]``, in Gradescope's format.
 Result = dict[str, Any]
@@ -19,18 +20,17 @@ def _score_part(number: int, task: Task, hidden: bool, max_score: float,
     """One Gradescope test: the visible or the hidden checks of one task."""
     mine = [r for r in results if r["hidden"] == hidden]
     tag = " (hidden cases)" if hidden else ""
+    fractions = [r["n_passed"] / r["n_cases"] if r["n_cases"] else 0.0 for r in mine]
     if mine:
-        fraction = sum(r["n_passed"] / r["n_cases"] if r["n_cases"] else 0.0
-                       for r in mine) / len(mine)
         output = "\n".join(r["message"] for r in mine)
         if error:
             output += f"\n{error}"
     else:
-        fraction, output = 0.0, f"✗ {task.name}{tag}: {error or 'no check ran.'}"
+        output = f"✗ {task.name}{tag}: {error or 'no check ran.'}"
     return {
         "name": f"{task.name}{tag}: {task.title}",
         "number": f"{number}.{2 if hidden else 1}",
-        "score": round(max_score * fraction, 2),
+        "score": part_points(max_score, fractions),
         "max_score": max_score,
         "output": output,
         "visibility": "after_published" if hidden else "visible",

@@ -89,6 +89,8 @@ def identity(path: Path | str, nb: Mapping[str, Any] | None,
 def checks_of(task: str, code: str) -> list[Run]:
     """The checks a test cell makes: each ``check("task", task[, hidden=...][, seed=...])``.
 
+    The cell may also show ``score("task")``, the points as nbgrader reads them.
+
     Raises
     ------
     ValueError
@@ -102,6 +104,10 @@ def checks_of(task: str, code: str) -> list[Run]:
     runs = []
     for node in ast.parse(code).body:
         call = node.value if isinstance(node, ast.Expr) else None
+        if (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)
+                and call.func.id == "score" and not call.keywords
+                and [ast.unparse(a) for a in call.args] == [repr(task)]):
+            continue  # the points nbgrader reads; the grader counts them itself
         ok = (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)
               and call.func.id == "check" and len(call.args) == 2
               and isinstance(call.args[0], ast.Constant) and call.args[0].value == task
@@ -110,7 +116,8 @@ def checks_of(task: str, code: str) -> list[Run]:
                       for k in call.keywords))
         if not ok:
             raise ValueError(f"the test cell of {task} may only hold check({task!r}, {task}, "
-                             f"hidden=..., seed=...) lines; found: {ast.unparse(node)[:80]}")
+                             f"hidden=..., seed=...) lines and score({task!r}); found: "
+                             f"{ast.unparse(node)[:80]}")
         assert isinstance(call, ast.Call)
         options = {k.arg: k.value.value for k in call.keywords  # type: ignore[attr-defined]
                    if k.arg}
