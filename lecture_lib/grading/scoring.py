@@ -64,7 +64,7 @@ class Points(float):
     >>> p
     0.5
     >>> print(p._repr_markdown_())
-    **0.5 of 1 point** for `fk_2d`, from the visible cases; the grader adds hidden ones.
+    **0.5 of 1 point** for `fk_2d` on the visible cases (when graded, hidden cases count for half).
     """
 
     weight: float
@@ -81,6 +81,6 @@ class Points(float):
 
     def _repr_markdown_(self) -> str:
         unit = "point" if self.weight == 1 else "points"
-        where = ("from the visible and the hidden cases" if self.with_hidden
-                 else "from the visible cases; the grader adds hidden ones")
-        return f"**{self:g} of {self.weight:g} {unit}** for `{self.name}`, {where}."
+        where = ("on the visible and the hidden cases" if self.with_hidden
+                 else "on the visible cases (when graded, hidden cases count for half)")
+        return f"**{self:g} of {self.weight:g} {unit}** for `{self.name}` {where}."
