@@ -133,9 +133,6 @@ def test_default_restarts_do_not_depend_on_the_units():
     assert np.all(np.abs(a.iterations - b.iterations) <= 1)
 
 
-@pytest.mark.xfail(strict=True, reason="on a plateau the stall rule (a new best must beat the "
-                   "old by 1e-12 relative, ik.stopping.IMPROVEMENT) is decided by round-off: "
-                   "the same stalled descent stops 4 steps apart in metres and millimetres")
 def test_a_stalled_descent_stops_at_the_same_step_in_millimetres():
     chain = random_slider_chain(24)
     big = scaled(chain, 1000.0)

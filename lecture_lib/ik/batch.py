@@ -98,14 +98,30 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
 def with_restarts_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
                         s: Settings) -> IKBatchResult:
     """:func:`descend_batch`, then again from random poses for the goals that stalled or
-    ran out of iterations; goal b gets the restarts it would get alone."""
+    ran out of iterations; goal b gets the restarts it would get alone.
+
+    The restarts run in rounds of 1, 2, 4, ... at once (a goal's restarts k to k + n − 1
+    side by side, one batch for all the goals still failing), and each goal keeps them in
+    order up to its first success: what it would get one restart after another, in a few
+    batches rather than one per restart (the last few goals cost a batch each).
+    """
     result = descend_batch(chain, goal, phi0s, s)
-    for k in range(1, s.restarts + 1):
+    k, width = 1, 1
+    while k <= s.restarts:
         again = np.flatnonzero(np.isin(result.status, (STATUSES[STALLED], STATUSES[MAX_ITER])))
         if again.size == 0:
             break
-        starts = np.tile(restart_pose(chain, s.seed, k), (again.size, 1))
-        result.merge_restart(again, descend_batch(chain, goal.rows(again), starts, s), k)
+        ks = range(k, min(k + width, s.restarts + 1))
+        starts = np.concatenate([np.tile(restart_pose(chain, s.seed, kk), (again.size, 1))
+                                 for kk in ks])
+        side_by_side = descend_batch(chain, goal.rows(np.tile(again, len(ks))), starts, s)
+        for j, kk in enumerate(ks):
+            failing = np.isin(result.status[again], (STATUSES[STALLED], STATUSES[MAX_ITER]))
+            if not failing.any():
+                break
+            picked = j * again.size + np.flatnonzero(failing)
+            result.merge_restart(again[failing], side_by_side.take(picked), kk)
+        k, width = k + len(ks), 2 * width
     return result
 
 

@@ -164,6 +164,17 @@ class IKBatchResult(Sequence[IKResult]):
             angle_error=None if self.angle_error is None else float(self.angle_error[b]),
             angle_errors=angles)
 
+    def take(self, index: NDArray[np.intp]) -> IKBatchResult:
+        """The goals at ``index`` of the result of one batched descent (before restarts)."""
+        (a,) = self._attempts
+        return IKBatchResult(
+            phi=self.phi[index], status=self._codes[index], iterations=self.iterations[index],
+            error=self.error[index], e=self.e[index], goals=self.goals[index],
+            angle_error=None if self.angle_error is None else self.angle_error[index],
+            method=self.method, attempt=Attempt(
+                np.arange(index.size), a.phis[:, index], a.errors[:, index],
+                None if a.angle_errors is None else a.angle_errors[:, index], a.steps[index]))
+
     def merge_restart(self, rows: NDArray[np.intp], attempt: IKBatchResult, k: int) -> None:
         """Fold restart ``k`` of the goals ``rows`` in: the better pose wins; the jump to
         the new start counts as a step; histories are joined."""

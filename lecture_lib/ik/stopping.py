@@ -28,6 +28,10 @@ GO_ON = -1
 
 #: A new best error must beat the old one by more than this fraction (round-off).
 IMPROVEMENT = 1e-12
+#: Φ is stationary when ‖Jᵀ(g − e)‖ <= this × ‖J‖ ‖g − e‖: g − e is (nearly) orthogonal to
+#: every column of J. Far above round-off (about 1e-15), so that the step it is met at does
+#: not depend on the units.
+STATIONARY = 1e-9
 
 
 def beyond_reach(chain: Chain, goal: FloatArray,
@@ -70,7 +74,7 @@ def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: F
     grad = matvec(transposed(J), r)  # Jᵀ(g − e) = −∇ ½‖g − e‖²
     if chain.has_limits:
         grad = np.where(pinned_joints(phi, grad, chain.lower, chain.upper), 0.0, grad)
-    stationary = dot(grad, grad) <= 1e-24 * sum_of_squares(J) * dot(r, r)
+    stationary = dot(grad, grad) <= STATIONARY**2 * sum_of_squares(J) * dot(r, r)
     stuck = stationary | (since >= patience) | (beyond & (error <= floor))
     done = (error <= tol) & (angle <= angle_tol)
     code = np.where(done, CONVERGED,
