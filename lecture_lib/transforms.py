@@ -125,6 +125,27 @@ def as_rotation(name: str, R: ArrayLike, atol: float = 1e-6) -> FloatArray:
     return U @ Vt  # type: ignore[no-any-return]
 
 
+def as_rotations(name: str, Rs: FloatArray, atol: float = 1e-6) -> FloatArray:
+    """:func:`as_rotation` for a stack (B, 3, 3) at once; the error names ``name[b]``.
+
+    Examples
+    --------
+    >>> as_rotations("goals", np.stack([np.eye(3), rotation((0, 0, 1), 0.5)[:3, :3]])).shape
+    (2, 3, 3)
+    """
+    Rs = np.asarray(Rs, dtype=float).reshape(-1, 3, 3)
+    with np.errstate(all="ignore"):
+        gram = np.einsum("bji,bjk->bik", Rs, Rs)
+        ok = ((np.max(np.abs(Rs), axis=(1, 2)) <= 1.0 + atol)
+              & np.all(np.abs(gram - np.eye(3)) <= atol + 1e-5 * np.eye(3), axis=(1, 2))
+              & (np.linalg.det(Rs) > 0))
+    for b in np.flatnonzero(~ok)[:1]:
+        as_rotation(f"{name}[{b}] rotation", Rs[b])  # raises, with the message of one
+        raise ValueError(f"{name}[{b}] rotation must be a rotation matrix (orthonormal, det +1)")
+    U, _, Vt = np.linalg.svd(Rs)
+    return U @ Vt  # type: ignore[no-any-return]
+
+
 #: A rotation's entries lie in [-1, 1]; beyond this (round-off aside) R is no rotation, and
 #: the log map's squares could overflow.
 _ENTRY_BOUND = 1.0 + 1e-6

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._validation import LARGEST, FloatArray, as_array, as_vector, safe_ndim
-from ..transforms import as_rotation, rotation_vector
+from ..transforms import as_rotation, as_rotations, rotation_vector
 from ..tree import Tree
 from .skeleton import Skeleton
 from .steps import norms
@@ -158,8 +158,7 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
                          f"last row is [0, 0, 0, 1]")
     rotations = T[..., :3, :3]
     if batch:
-        rotations = np.array([as_rotation(f"{name}[{b}] rotation", R)
-                              for b, R in enumerate(rotations)]).reshape(-1, 3, 3)
+        rotations = as_rotations(name, rotations)
     else:
         rotations = as_rotation(f"{name} rotation", rotations)
     n = chain.e_size
