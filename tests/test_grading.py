@@ -9,6 +9,7 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
+from submissions import solution_cells
 
 from lecture_lib.course.grade import checks_of, identify, identity, load_tests
 from lecture_lib.course.grade.notebook import outcomes_of
@@ -152,9 +153,10 @@ def test_mistake_fixtures_print_the_expected_hint(fixture, name, hint, capsys):
     assert out.startswith(f"✗ {name}: ")
     assert f"hint: {hint}" in out, out
     assert "inputs:" in out
-    for task in EXERCISES[get_task(name).exercise]:  # the other task of the fixture is right
-        if task.name != name:
-            assert check(task.name, ns[task.name], quiet=True).passed
+    cells = solution_cells(nbformat.read(FIXTURES / f"{fixture}.ipynb", as_version=4))
+    for task in EXERCISES[get_task(name).exercise]:  # the fixture's other tasks are right,
+        if task.name != name and f"{name}(" not in cells[task.name]:  # unless built on it
+            assert check(task.name, ns[task.name], quiet=True).passed, task.name
 
 
 STEP = "def descent_step(f, dfdx, x, goal, beta):\n    return {}\n"
@@ -301,6 +303,12 @@ def test_the_log_map_without_the_symmetric_part_fails_near_pi_in_the_hidden_case
                    seed=hidden_seed("07_full_pose", "orientation_error"))
     assert not res.passed and "almost π" in res.message
     assert "hint: near θ = π, sin θ ≈ 0" in res.message, res.message
+
+
+def test_a_wrong_number_is_shown_with_its_largest_error_and_the_tolerance():
+    res = check("jacobian_2d", define(J2.format("J[:, ::-1]"))["jacobian_2d"], quiet=True)
+    assert "largest error: 1 at entry [1, 0] (tolerance there 2.01e-07 = 1e-09 + 1e-07·" \
+           "|expected|)" in res.message, res.message
 
 
 def test_dividing_by_zero_in_the_transpose_step_is_named():

@@ -69,6 +69,24 @@ def close(a: FloatArray, b: object, task: Task) -> bool:
         return False
 
 
+def largest_error(a: FloatArray, b: object, task: Task) -> str:
+    """Where ``a`` is farthest from ``b`` (same shape), and the tolerance there.
+
+    Examples
+    --------
+    >>> from lecture_lib.grading import get_task
+    >>> largest_error(np.array([1.0, 2.5]), [1.0, 2.0], get_task("fk_2d"))
+    'largest error: 0.5 at entry [1] (tolerance there 2.01e-07 = 1e-09 + 1e-07·|expected|)'
+    """
+    want = np.asarray(b, dtype=float)
+    diff = np.abs(a - want)
+    k = np.unravel_index(int(np.argmax(diff)), diff.shape) if diff.ndim else ()
+    where = f" at entry [{', '.join(str(int(i)) for i in k)}]" if k else ""
+    tol = task.atol + task.rtol * abs(float(want[k]))
+    return (f"largest error: {float(diff[k]):.3g}{where} (tolerance there {tol:.3g} = "
+            f"{task.atol:g} + {task.rtol:g}·|expected|)")
+
+
 def history_hint(got: FloatArray, case: Case, task: Task, quantity: str) -> str | None:
     """Name the mistake in a loop's history (x_0, x_1, ...) or (Φ_0, Φ_1, ...).
 

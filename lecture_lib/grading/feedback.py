@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .compare import Opaque, as_answer, close
+from .compare import Opaque, as_answer, close, largest_error
 from .formatting import fmt, show_inputs
 from .running import Outcome
 from .tasks import Case, Task
@@ -69,12 +69,18 @@ def _head(task: Task, hidden: bool) -> str:
 def _verdict(task: Task, case: Case, got: object) -> Verdict | None:
     """``None`` if ``got`` is right, else (what is wrong, the hints that explain it).
 
-    The hints are every known mistake that reproduces ``got`` (the task's own ``compare``
-    first); with none, a value mismatch falls back on the task's general hint.
+    Right means ``task.accept`` finds nothing off, or (without it) equal to the library's
+    answer within the task's tolerances. The hints are every known mistake that reproduces
+    ``got`` (the task's own ``compare`` first); with none, a value mismatch falls back on
+    the task's general hint.
     """
     arr, problem = as_answer(got, case.expected)
-    if arr is not None and close(arr, case.expected, task):
-        return None
+    off = None
+    if arr is not None:
+        off = task.accept(arr, case) if task.accept is not None else (
+            None if close(arr, case.expected, task) else largest_error(arr, case.expected, task))
+        if off is None:
+            return None
     try:
         raw = arr
         if arr is None and got is not None and not isinstance(got, Opaque):
@@ -91,11 +97,14 @@ def _verdict(task: Task, case: Case, got: object) -> Verdict | None:
     if arr is None:
         return [problem], hints
     fallback = task.hint or "compare your formula with the lecture, term by term."
-    return [f"expected: {fmt(case.expected)}", f"got:      {fmt(arr)}"], hints or [fallback]
+    lines = ([] if task.accept is not None else
+             [f"expected: {fmt(case.expected)}", f"got:      {fmt(arr)}"])
+    return [*lines, *str(off).splitlines()], hints or [fallback]
 
 
 def _error_verdict(task: Task, case: Case, text: str) -> Verdict:
-    hints = []
+    hints = [hint for name, hint in task.error_hints.items()
+             if text.startswith(f"raised {name}:")]
     if text.startswith("raised TypeError") and "argument" in text:
         hints = [f"the checks call {task.name}({', '.join(case.inputs)}): keep the "
                  f"parameters of the `def` line as they were given."]

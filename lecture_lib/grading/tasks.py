@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -70,6 +70,9 @@ class Case:
 MakeCases = Callable[[np.random.Generator, bool], list[Case]]
 #: ``compare(got_array, case) -> str | None``.
 Compare = Callable[[FloatArray, Case], "str | None"]
+#: ``accept(got_array, case) -> str | None``: ``None`` if the answer is right, else what is
+#: off (lines that name the largest error and the tolerance).
+Accept = Callable[[FloatArray, Case], "str | None"]
 
 
 @dataclass(frozen=True)
@@ -99,6 +102,14 @@ class Task:
         answer (e.g. an off-by-one in a loop), tried before the known mistakes.
     returns : str
         The contract's return type, for messages (``"an ndarray of shape (2,)"``).
+    accept : callable, optional
+        ``accept(got_array, case) -> str | None``, for an answer that is right within a
+        range rather than equal to ``expected`` (a measured step, a direction of either
+        sign): ``None`` if it is right, else the lines that say what is off, with the
+        largest error and the tolerance. Without it, ``np.allclose`` with ``rtol`` and
+        ``atol`` decides.
+    error_hints : mapping
+        Exception name -> the hint when the function raises it (``"LinAlgError"``).
     """
 
     name: str
@@ -112,6 +123,8 @@ class Task:
     hint: str = ""
     compare: Compare | None = None
     returns: str = "an ndarray"
+    accept: Accept | None = None
+    error_hints: Mapping[str, str] = field(default_factory=dict)
 
 
 def default_seed(name: str) -> int:
