@@ -133,6 +133,8 @@ def test_released_stubs_get_not_written_yet(exercise, capsys):
 # --- typical mistakes get the hint that names them -----------------------------------------
 
 FIXTURE_MISTAKES = [
+    ("01_finite_differences_one_sided", "best_step",
+     "those are the forward difference's best step and error"),
     ("02_scalar_descent_sign_error", "descent_step", "wrong sign"),
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
@@ -185,6 +187,14 @@ LOOP = ("def solve_ik_loop(arm, goal, phi0, beta, tol, max_iter):\n"
         "        if np.linalg.norm(goal - e) <= tol:\n            break\n"
         "        phi = phi + np.linalg.solve(arm.jacobian(phi), {})\n"
         "        phis.append(phi)\n    return np.array(phis{})\n")
+
+FD = "forward_difference = lambda f, x, h: (f(x + h) - f(x)) / h\n" \
+     "central_difference = lambda f, x, h: (f(x + h) - f(x - h)) / (2 * h)\n"
+BEST = (FD + "def best_step(f, x, exact, kind):\n"
+        "    D = forward_difference if kind == 'forward' else central_difference\n"
+        "    steps = {}\n"
+        "    errors = [abs(D(f, x, h) - exact) for h in steps]\n"
+        "    k = int(np.argmin(errors))\n    return {}\n")
 
 MISTAKES = [
     ("forward_difference",
@@ -252,6 +262,18 @@ MISTAKES = [
     ("null_motion", "def null_motion(J, z):\n    return 0 * z\n", "0 never moves the hand"),
     ("null_motion", "def null_motion(J, z):\n"
                     "    return np.linalg.pinv(J) @ J @ z\n", "the part of z that moves"),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[k], errors[k]"), None),
+    ("best_step", BEST.format("np.logspace(-16, 0, 1601)", "steps[k], errors[k]"), None),
+    ("best_step", BEST.format("[2.0 ** -k for k in range(1, 52)]", "steps[k], errors[k]"), None),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[-1], errors[-1]"),
+     "smaller is not better"),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[0], errors[0]"),
+     "the truncation error"),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "errors[k], steps[k]"),
+     "return (h, error) in this order"),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[k]"), "return two numbers"),
+    ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[k], -errors[k]"),
+     "never negative"),
 ]
 
 
@@ -309,6 +331,16 @@ def test_a_wrong_number_is_shown_with_its_largest_error_and_the_tolerance():
     res = check("jacobian_2d", define(J2.format("J[:, ::-1]"))["jacobian_2d"], quiet=True)
     assert "largest error: 1 at entry [1, 0] (tolerance there 2.01e-07 = 1e-09 + 1e-07·" \
            "|expected|)" in res.message, res.message
+
+
+def test_a_measured_step_is_judged_by_the_v_and_says_how_far_off_it_is():
+    """Any grid that finds the bottom of the V passes (the None cases above); a step far
+    from it fails with its error, the bottom and the tolerance."""
+    res = check("best_step", define(BEST.format("10.0 ** -np.arange(1, 16)",
+                                                "1e-15, errors[k]"))["best_step"], quiet=True)
+    assert res.n_passed == 0
+    assert "times the bottom of its V" in res.message
+    assert "the tolerance is 30 times, so good steps run from" in res.message
 
 
 def test_dividing_by_zero_in_the_transpose_step_is_named():

@@ -55,6 +55,8 @@ REMOVED: Mapping[str, tuple[str, ...]] = {
 FLAGGED: Mapping[str, frozenset[str]] = {
     "forward_difference": frozenset({"derivative", "numerical_jacobian", "default_step"}),
     "central_difference": frozenset({"derivative", "numerical_jacobian", "default_step"}),
+    "best_step": frozenset({"derivative", "finite_difference_error", "ErrorStudy",
+                            "default_step"}),
     "descent_step": frozenset({"gradient_descent"}),
     "solve_descent": frozenset({"gradient_descent"}),
     "fk_2d": frozenset({"planar_arm", "end_effector", "kinematics", "joint_positions",
