@@ -136,6 +136,8 @@ FIXTURE_MISTAKES = [
     ("01_finite_differences_one_sided", "best_step",
      "those are the forward difference's best step and error"),
     ("02_scalar_descent_sign_error", "descent_step", "wrong sign"),
+    ("02_scalar_descent_counts_the_start", "iterations_for",
+     "you counted the entries of the history, x0 included"),
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
@@ -195,6 +197,13 @@ BEST = (FD + "def best_step(f, x, exact, kind):\n"
         "    steps = {}\n"
         "    errors = [abs(D(f, x, h) - exact) for h in steps]\n"
         "    k = int(np.argmin(errors))\n    return {}\n")
+COUNT = ("def solve_descent(f, dfdx, x0, goal, beta, tol, max_iter):\n    xs = [x0]\n"
+         "    for _ in range(max_iter):\n        if abs(goal - f(xs[-1])) <= tol:\n"
+         "            break\n        xs.append(xs[-1] + beta * (goal - f(xs[-1])) / dfdx(xs[-1]))\n"
+         "    return np.array(xs)\n"
+         "def iterations_for(f, dfdx, x0, goal, betas, tol, max_iter):\n"
+         "    return np.array([{} for beta in betas])\n")
+RUN = "len(solve_descent(f, dfdx, x0, goal, {}, tol, max_iter))"
 
 MISTAKES = [
     ("forward_difference",
@@ -274,6 +283,10 @@ MISTAKES = [
     ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[k]"), "return two numbers"),
     ("best_step", BEST.format("10.0 ** -np.arange(1, 16)", "steps[k], -errors[k]"),
      "never negative"),
+    ("iterations_for", COUNT.format(RUN.format("beta") + " - 1"), None),
+    ("iterations_for", COUNT.format(RUN.format("betas[0]") + " - 1"), "each β needs its own run"),
+    ("iterations_for", COUNT.format(f"(lambda n: 0 if n == max_iter else n)"
+                                    f"({RUN.format('beta')} - 1)"), "takes all max_iter of them"),
 ]
 
 

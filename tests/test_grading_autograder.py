@@ -86,6 +86,8 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
     ("01_finite_differences_one_sided", "best_step", "central_difference",
      "those are the forward difference's best step and error"),
     ("02_scalar_descent_sign_error", "descent_step", "solve_descent", "wrong sign"),
+    ("02_scalar_descent_counts_the_start", "iterations_for", "solve_descent",
+     "you counted the entries of the history"),
     ("03_arm_2d_degrees", "fk_2d", "jacobian_2d", "degrees vs radians"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
      "forgot the parent transform"),
@@ -175,11 +177,11 @@ def test_csv_summary_and_run_time(graded):
     by_name, out_csv, stdout, seconds = graded
     with open(out_csv, encoding="utf-8", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == len(by_name) == 31
+    assert len(rows) == len(by_name) == 32
     assert {row["status"] for row in rows} == {"graded", "rejected"}
     row = next(row for row in rows if row["submission"].endswith("03_arm_2d_degrees.ipynb"))
     assert float(row["jacobian_2d"]) == 2.0 and float(row["fk_2d"]) < 1.0
-    assert "graded 31 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
+    assert "graded 32 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
     graded_times = [r["execution_time"] for r in by_name.values()
                     if r["extra_data"]["status"] == "graded"]
     assert max(graded_times) < 30 and seconds < 180

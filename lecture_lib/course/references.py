@@ -59,6 +59,7 @@ FLAGGED: Mapping[str, frozenset[str]] = {
                             "default_step"}),
     "descent_step": frozenset({"gradient_descent"}),
     "solve_descent": frozenset({"gradient_descent"}),
+    "iterations_for": frozenset({"gradient_descent"}),
     "fk_2d": frozenset({"planar_arm", "end_effector", "kinematics", "joint_positions",
                         "end_frame", "PlanarArm", "Chain", "solve_ik"}),
     "jacobian_2d": frozenset({"planar_arm", "jacobian", "fk_and_jacobian", "frame_and_jacobian",
