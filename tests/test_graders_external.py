@@ -197,7 +197,7 @@ def test_every_mistake_scores_the_same_partial_credit_in_all_three(graded, cases
             if kind not in ("source", "stub", "pasted"):
                 assert 0 < sum(kit.values()) < sum(t.weight for t in EXERCISES[exercise])
                 compared += 1
-    assert compared == len(MISTAKES) == 10
+    assert compared == len(MISTAKES) == 11
 
 
 def test_nbgrader_releases_what_ik_release_writes(graded):
@@ -264,7 +264,7 @@ def test_the_readme_nbgrader_commands_run_as_written(course_root):
     run("bash", "-euo", "pipefail", "-c", readme_block("### With nbgrader"), cwd=course_root)
     grades = (course_root / "nbgrader-course" / "grades.csv").read_text(encoding="utf-8")
     row = next(line for line in grades.splitlines() if ",alice," in line)
-    assert ",3.0,3.0," in row or row.endswith(",3.0,3.0"), grades
+    assert ",4.0,4.0," in row or row.endswith(",4.0,4.0"), grades
 
 
 def test_the_readme_otter_commands_run_as_written(course_root):

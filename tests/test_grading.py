@@ -139,6 +139,7 @@ FIXTURE_MISTAKES = [
     ("02_scalar_descent_counts_the_start", "iterations_for",
      "you counted the entries of the history, x0 included"),
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
+    ("03_arm_2d_joint_direction", "slowest_direction", "that is a joint motion"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
     ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
@@ -204,6 +205,10 @@ COUNT = ("def solve_descent(f, dfdx, x0, goal, beta, tol, max_iter):\n    xs = [
          "def iterations_for(f, dfdx, x0, goal, betas, tol, max_iter):\n"
          "    return np.array([{} for beta in betas])\n")
 RUN = "len(solve_descent(f, dfdx, x0, goal, {}, tol, max_iter))"
+SLOW = ("def slowest_direction(phi, lengths):\n    l1, l2 = lengths\n    p1, p2 = phi\n"
+        "    s1, c1, s12, c12 = np.sin(p1), np.cos(p1), np.sin(p1 + p2), np.cos(p1 + p2)\n"
+        "    J = np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])\n"
+        "    U, sigma, Vt = np.linalg.svd(J)\n    return {}\n")
 
 MISTAKES = [
     ("forward_difference",
@@ -287,6 +292,11 @@ MISTAKES = [
     ("iterations_for", COUNT.format(RUN.format("betas[0]") + " - 1"), "each β needs its own run"),
     ("iterations_for", COUNT.format(f"(lambda n: 0 if n == max_iter else n)"
                                     f"({RUN.format('beta')} - 1)"), "takes all max_iter of them"),
+    ("slowest_direction", SLOW.format("U[:, -1]"), None),
+    ("slowest_direction", SLOW.format("-U[:, 1]"), None),  # either sign
+    ("slowest_direction", SLOW.format("U[:, 0]"), "the direction the tip moves fastest"),
+    ("slowest_direction", SLOW.format("sigma[1] * U[:, 1]"), "return it as a unit vector"),
+    ("slowest_direction", SLOW.format("J[:, 1] / np.linalg.norm(J[:, 1])"), "a column of J"),
 ]
 
 

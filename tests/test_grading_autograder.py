@@ -89,6 +89,7 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
     ("02_scalar_descent_counts_the_start", "iterations_for", "solve_descent",
      "you counted the entries of the history"),
     ("03_arm_2d_degrees", "fk_2d", "jacobian_2d", "degrees vs radians"),
+    ("03_arm_2d_joint_direction", "slowest_direction", "jacobian_2d", "that is a joint motion"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
      "forgot the parent transform"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
@@ -135,7 +136,7 @@ def test_a_file_that_is_not_json_is_rejected_clearly(graded):
     r = graded[0]["submissions/03_arm_2d_not_json"]
     assert r["extra_data"]["status"] == "rejected"
     assert r["extra_data"]["exercise"] == "03_arm_2d"  # from the file name
-    assert r["score"] == 0 and r["max_score"] == 3
+    assert r["score"] == 0 and r["max_score"] == sum(t.weight for t in EXERCISES["03_arm_2d"])
     assert "could not be read as a Jupyter notebook" in r["output"]
     assert all("could not be read" in t["output"] for t in r["tests"])
 
@@ -177,11 +178,11 @@ def test_csv_summary_and_run_time(graded):
     by_name, out_csv, stdout, seconds = graded
     with open(out_csv, encoding="utf-8", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == len(by_name) == 32
+    assert len(rows) == len(by_name) == 33
     assert {row["status"] for row in rows} == {"graded", "rejected"}
     row = next(row for row in rows if row["submission"].endswith("03_arm_2d_degrees.ipynb"))
     assert float(row["jacobian_2d"]) == 2.0 and float(row["fk_2d"]) < 1.0
-    assert "graded 32 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
+    assert "graded 33 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
     graded_times = [r["execution_time"] for r in by_name.values()
                     if r["extra_data"]["status"] == "graded"]
     assert max(graded_times) < 30 and seconds < 180

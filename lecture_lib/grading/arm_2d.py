@@ -1,10 +1,12 @@
-"""Exercise 03_arm_2d: the lecture's 2-D arm with two 1-DOF rotational joints."""
+"""Exercise 03_arm_2d: the lecture's 2-D arm with two 1-DOF rotational joints, and the direction
+its tip moves slowest in."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from ..chain import planar_arm
+from .formatting import fmt
 from .tasks import Case, FloatArray, Task, case_label
 
 EXERCISE = "03_arm_2d"
@@ -95,5 +97,104 @@ JACOBIAN = Task(
          "d/dφ1 of cos(φ1 + φ2) is -sin(φ1 + φ2).",
     returns="an ndarray of shape (2, 2)")
 
+
+
+# --- task 3: the direction the tip moves slowest --------------------------------------------
+
+#: |sin| of the angle between the answer and the slowest direction, and | |u| - 1 |.
+DIRECTION_TOL = 1e-6
+
+
+def _unit(v: FloatArray) -> FloatArray:
+    n = float(np.linalg.norm(v))
+    out: FloatArray = v / n if n > 0 else v
+    return out
+
+
+def _sine(a: FloatArray, b: FloatArray) -> float:
+    """|sin| of the angle between two non-zero 2-vectors, whichever their signs."""
+    return abs(float(a[0] * b[1] - a[1] * b[0])) / float(np.linalg.norm(a) * np.linalg.norm(b))
+
+
+def _signed(u: FloatArray) -> FloatArray:
+    """``u`` or ``-u``, the one whose largest entry is positive (either is right)."""
+    out: FloatArray = u if u[int(np.argmax(np.abs(u)))] > 0 else -u
+    return out + 0.0
+
+
+def direction_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    fixed: list[tuple[list[float], list[float], str]] = [
+        ([0.3, 0.9], [1.0, 1.0], ""),
+        ([0.4, 0.0], [1.0, 1.0], "the arm stretched: the tip cannot move along it at all"),
+        ([0.5, 1.6], [1.0, 1.0], "the lecture notebook's pose, the elbow near a right angle"),
+        ([2.0, -1.2], [1.5, 0.7], ""),
+        ([0.3, np.pi], [1.5, 0.7], "folded back on itself")]
+    draws = [(np.array(phi), lengths, about) for phi, lengths, about in fixed]
+    n_fixed = len(draws)
+    while len(draws) < n_fixed + (12 if hidden else 4):
+        phi = np.round(rng.uniform(-np.pi, np.pi, 2), 3)
+        lengths = np.round(rng.uniform(0.5, 2.0, 2), 2).tolist()
+        sigma = np.linalg.svd(planar_arm(lengths).jacobian(phi), compute_uv=False)
+        if sigma[0] > 1.3 * sigma[1]:  # else the ellipse is nearly a circle: no clear axis
+            draws.append((phi, lengths, ""))
+    cases: list[Case] = []
+    for i, (phi, lengths, about) in enumerate(draws):
+        J = planar_arm(lengths).jacobian(phi)
+        U, sigma, Vt = np.linalg.svd(J)
+        e = planar_arm(lengths).end_effector(phi)
+        column = ("a column of J is how the tip moves when one joint turns alone; the "
+                  "slowest direction mixes both joints.")
+        wrong = [
+            ("that is a joint motion (a direction in Φ, a row of Vᵀ): turning the joints "
+             "that way moves the tip least. The question asks for a direction in the plane "
+             "the tip moves in, a column of U.", Vt[-1]),
+            ("that is the direction the tip moves fastest, the ellipse's long axis; the "
+             "slowest is the short one, at right angles to it.", U[:, 0]),
+            *[(column, c) for c in J.T if np.any(c) and _sine(c, U[:, 0]) > DIRECTION_TOL],
+            ("along the arm, toward the base, is the slowest direction only when the arm is "
+             "stretched or folded; at a bent pose take the short axis of the ellipse.", e)]
+        cases.append(Case(case_label(i, n_fixed), {"phi": phi, "lengths": lengths},
+                          _signed(U[:, -1]), {}, about,
+                          extra={"wrong": wrong, "sigma": sigma}))
+    return cases
+
+
+def _direction_accept(got: FloatArray, case: Case) -> str | None:
+    u = np.asarray(case.expected)
+    length = float(np.linalg.norm(got))
+    lines = [f"expected: ±{fmt(u)} (either sign)", f"got:      {fmt(got)}"]
+    if abs(length - 1.0) > DIRECTION_TOL:
+        return "\n".join([*lines, f"|u| = {length:.6g}: return a unit vector (tolerance "
+                                   f"{DIRECTION_TOL:g} on |u| - 1)."])
+    sine = _sine(got, u)
+    if sine > DIRECTION_TOL:
+        angle = np.degrees(np.arcsin(min(sine, 1.0)))
+        return "\n".join([*lines, f"your direction is {angle:.3g}° away from the slowest one "
+                                   f"(tolerance: |sin| of the angle <= {DIRECTION_TOL:g})."])
+    return None
+
+
+def _direction_compare(got: FloatArray, case: Case) -> str | None:
+    if got.shape != (2,) or not np.all(np.isfinite(got)) or not np.any(got):
+        return None
+    if _sine(got, np.asarray(case.expected)) <= DIRECTION_TOL:
+        return ("your direction is right, but return it as a unit vector (length 1), not "
+                "scaled by a singular value.")
+    wrong: list[tuple[str, FloatArray]] = case.extra["wrong"]
+    for hint, v in wrong:
+        if np.any(v) and _sine(got, np.asarray(v)) <= DIRECTION_TOL:
+            return hint
+    return None
+
+
+DIRECTION = Task(
+    name="slowest_direction", exercise=EXERCISE,
+    title="the unit direction the tip moves slowest in (the short axis of J's ellipse)",
+    weight=1.0, timeout=3.0, make_cases=direction_cases,
+    hint="the ellipse {J u : |u| = 1} of notebook 05 has its axes along J's left singular "
+         "vectors; the short one is the direction the tip moves slowest.",
+    compare=_direction_compare, accept=_direction_accept,
+    returns="an ndarray of shape (2,), a unit vector")
+
 #: The tasks of this exercise, in the order the notebook asks for them.
-TASKS = (FK, JACOBIAN)
+TASKS = (FK, JACOBIAN, DIRECTION)
