@@ -141,6 +141,7 @@ FIXTURE_MISTAKES = [
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
     ("03_arm_2d_joint_direction", "slowest_direction", "that is a joint motion"),
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
+    ("04_jacobian_3d_coarse_scan", "singular_angle", "det J changes sign 0.014 from your angle"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
     ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
@@ -209,6 +210,13 @@ SLOW = ("def slowest_direction(phi, lengths):\n    l1, l2 = lengths\n    p1, p2 
         "    s1, c1, s12, c12 = np.sin(p1), np.cos(p1), np.sin(p1 + p2), np.cos(p1 + p2)\n"
         "    J = np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])\n"
         "    U, sigma, Vt = np.linalg.svd(J)\n    return {}\n")
+SING = ("def singular_angle(chain, phi, i, lo, hi):\n"
+        "    def det(t):\n        pose = np.array(phi, dtype=float)\n        pose[i] = t\n"
+        "        return np.linalg.det(chain.jacobian(pose))\n"
+        "    a, b = lo, hi\n"
+        "    while b - a > {}:\n        m = (a + b) / 2\n"
+        "        a, b = (m, b) if (det(m) > 0) == (det(a) > 0) else (a, m)\n"
+        "    return {}\n")
 
 MISTAKES = [
     ("forward_difference",
@@ -297,6 +305,12 @@ MISTAKES = [
     ("slowest_direction", SLOW.format("U[:, 0]"), "the direction the tip moves fastest"),
     ("slowest_direction", SLOW.format("sigma[1] * U[:, 1]"), "return it as a unit vector"),
     ("slowest_direction", SLOW.format("J[:, 1] / np.linalg.norm(J[:, 1])"), "a column of J"),
+    ("singular_angle", SING.format("1e-9", "(a + b) / 2"), None),
+    ("singular_angle", SING.format("1e-9", "np.degrees((a + b) / 2)"), "degrees vs radians"),
+    ("singular_angle", SING.format("1e-9", "(a + b) / 2 - phi[i]"), "not how far it is from"),
+    ("singular_angle", SING.format("1e-3", "(a + b) / 2"), "narrow the bracket"),
+    ("singular_angle", SING.format("1e-9", "hi"), "an end of the interval"),
+    ("singular_angle", SING.format("1e-9", "np.array(phi)"), "not the whole pose"),
 ]
 
 

@@ -70,6 +70,8 @@ FLAGGED: Mapping[str, frozenset[str]] = {
     "pivot_and_axis": frozenset({"transform_point", "transform_direction"}),
     "jacobian_3d": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
                               "jacobian_at", "numerical_jacobian"}),
+    "singular_angle": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
+                                 "jacobian_at", "numerical_jacobian"}),
     "ik_step": frozenset({"solve_ik", "solve_ik_batch", "step_inverse", "descend"}),
     "solve_ik_loop": frozenset({"solve_ik", "solve_ik_batch", "descend", "with_restarts"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),

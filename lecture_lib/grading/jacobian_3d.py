@@ -1,4 +1,5 @@
-"""Exercise 04_jacobian_3d: the geometric Jacobian, one column a'_i x (e - r'_i) per hinge."""
+"""Exercise 04_jacobian_3d: the geometric Jacobian, one column a'_i x (e - r'_i) per hinge, and
+the angle at which a square one becomes singular."""
 
 from __future__ import annotations
 
@@ -154,5 +155,126 @@ JACOBIAN = Task(
          "column i = np.cross(a', e - r').",
     returns="an ndarray of shape (3, M)")
 
+
+
+# --- task 3: where a square J becomes singular ----------------------------------------------
+
+#: The notebook's arm without its wrist: J is 3×3.
+ARM3 = Chain([Hinge(offset=(0, 0, 0), axis=(0, 0, 1)), Hinge(offset=(0, 0, 0.5), axis=(0, 1, 0)),
+              Hinge(offset=(1.0, 0, 0), axis=(0, 1, 0))], tip=(0.8, 0, 0))
+#: How close to the angle where det J = 0 an answer must be (radians).
+ANGLE_TOL = 1e-6
+
+
+def _det(chain: Chain, phi: FloatArray, i: int, t: float) -> float:
+    """det J with joint i turned to angle t, the others as in phi."""
+    pose = np.array(phi, dtype=float)
+    pose[i] = t
+    return float(np.linalg.det(chain.jacobian(pose)))
+
+
+def _root(chain: Chain, phi: FloatArray, i: int, lo: float, hi: float) -> float:
+    """The angle in [lo, hi] where det J changes sign, by bisection (det(lo), det(hi) of
+    opposite signs)."""
+    d_lo = _det(chain, phi, i, lo)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        d_mid = _det(chain, phi, i, mid)
+        if d_mid == 0.0:
+            return mid
+        if (d_mid > 0) == (d_lo > 0):
+            lo, d_lo = mid, d_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _one_crossing(chain: Chain, phi: FloatArray, i: int, lo: float, hi: float) -> bool:
+    """Whether det J changes sign exactly once in [lo, hi], clearly, away from the ends."""
+    ts = np.linspace(lo, hi, 201)
+    d = np.array([_det(chain, phi, i, t) for t in ts])
+    scale = float(np.abs(d).max())
+    crossings = int(np.sum(np.sign(d[:-1]) != np.sign(d[1:])))
+    return bool(crossings == 1 and scale > 1e-3 and min(abs(d[0]), abs(d[-1])) > 0.05 * scale)
+
+
+def _random_bracket(rng: np.random.Generator) -> tuple[Chain, FloatArray, int, float, float] | None:
+    joints = [Hinge(offset=_vec3(np.round(rng.uniform(-1, 1, 3), 2)) if k else (0, 0, 0),
+                    axis=_vec3(np.round(_unit(rng), 3))) for k in range(3)]
+    chain = Chain(joints, tip=np.round(rng.uniform(-1, 1, 3), 2))
+    phi = np.round(rng.uniform(-np.pi, np.pi, 3), 3)
+    i = int(rng.integers(3))
+    ts = np.linspace(-np.pi, np.pi, 361)
+    d = np.array([_det(chain, phi, i, t) for t in ts])
+    signs = np.flatnonzero(np.sign(d[:-1]) != np.sign(d[1:]))
+    if len(signs) == 0:
+        return None
+    k = int(signs[int(rng.integers(len(signs)))])
+    lo = round(float(ts[k] - rng.uniform(0.1, 0.6)), 3)
+    hi = round(float(ts[k + 1] + rng.uniform(0.1, 0.6)), 3)
+    if not _one_crossing(chain, phi, i, lo, hi):
+        return None
+    return chain, phi, i, lo, hi
+
+
+def singular_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    phi = np.array([0.6, -0.5, 0.9])
+    draws: list[tuple[Chain, FloatArray, int, float, float, str]] = [
+        (ARM3, phi, 2, -0.5, 0.7, "the notebook's arm: straighten the elbow"),
+        (ARM3, phi, 2, 2.6, 3.6, "the same arm: fold the elbow back"),
+        (ARM3, phi, 1, 0.8, 1.5, "the same arm, the shoulder: the tip crosses the base's axis")]
+    n_fixed = len(draws)
+    while len(draws) < n_fixed + (10 if hidden else 4):
+        drawn = _random_bracket(rng)
+        if drawn is not None:
+            draws.append((*drawn, ""))
+    cases: list[Case] = []
+    for n, (chain, pose, i, lo, hi, about) in enumerate(draws):
+        root = float(np.round(_root(chain, pose, i, lo, hi), 12)) + 0.0  # no -0, no 1e-17
+        mistakes = {
+            "return the angle φᵢ itself, not how far it is from phi[i].": root - pose[i],
+            "degrees vs radians: the angle is in radians, like phi.": np.degrees(root),
+        }
+        if i > 0 and _one_crossing(chain, pose, i - 1, lo, hi):
+            mistakes["i counts from 0, like chain.joints and phi: you turned joint i - 1."] = \
+                _root(chain, pose, i - 1, lo, hi)
+        shown = (show_chain(chain, pose, "hinges") + f", i = {i}, lo = {lo:g}, hi = {hi:g}")
+        cases.append(Case(case_label(n, n_fixed),
+                          {"chain": chain, "phi": pose, "i": i, "lo": lo, "hi": hi},
+                          root, mistakes, about, shown=shown))
+    return cases
+
+
+def _singular_compare(got: FloatArray, case: Case) -> str | None:
+    inputs = case.inputs
+    if got.ndim == 1 and len(got) == len(inputs["phi"]):
+        return "return the angle φᵢ alone, one number, not the whole pose."
+    if got.shape != ():
+        return None
+    t, lo, hi = float(got), inputs["lo"], inputs["hi"]
+    if t in (lo, hi):
+        return ("you returned an end of the interval: det J changes sign inside it; search "
+                "there (halve the interval, keep the half where the sign changes).")
+    if any(abs(t - float(m)) < ANGLE_TOL for m in case.mistakes.values()):
+        return None  # a known mistake names it
+    if abs(t - case.expected) < 0.2:
+        return (f"det J changes sign {abs(t - case.expected):.2g} from your angle: the place "
+                f"is right; narrow the bracket (halve it, again and again) until it is "
+                f"shorter than the tolerance {ANGLE_TOL:g}.")
+    if not lo <= t <= hi:
+        return (f"your angle is outside [lo, hi] = [{lo:g}, {hi:g}]: J is singular at other "
+                f"angles too; the check asks for the one inside.")
+    det = _det(inputs["chain"], inputs["phi"], inputs["i"], t)
+    return f"at your angle det J = {det:.3g}, not 0: J is invertible there."
+
+
+SINGULAR = Task(
+    name="singular_angle", exercise=EXERCISE,
+    title="the angle of joint i in [lo, hi] at which the square J is singular (det J = 0)",
+    weight=1.0, timeout=5.0, make_cases=singular_cases, rtol=0.0, atol=ANGLE_TOL,
+    hint="J is singular where det J = 0: it changes sign once in [lo, hi]; narrow the "
+         "interval around that change.",
+    compare=_singular_compare, returns="a float, the angle in radians")
+
 #: The tasks of this exercise, in the order the notebook asks for them.
-TASKS = (PIVOT, JACOBIAN)
+TASKS = (PIVOT, JACOBIAN, SINGULAR)
