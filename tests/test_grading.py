@@ -143,6 +143,8 @@ FIXTURE_MISTAKES = [
     ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
     ("04_jacobian_3d_coarse_scan", "singular_angle", "det J changes sign 0.014 from your angle"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
+    ("05_ik_loop_singular_start_raises", "reaches_goal",
+     "from a singular start (J singular, e.g. the arm stretched)"),
     ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
     ("08_null_space_j_jplus", "null_space_projector", "J J⁺ instead of J⁺ J"),
@@ -217,6 +219,17 @@ SING = ("def singular_angle(chain, phi, i, lo, hi):\n"
         "    while b - a > {}:\n        m = (a + b) / 2\n"
         "        a, b = (m, b) if (det(m) > 0) == (det(a) > 0) else (a, m)\n"
         "    return {}\n")
+REACH = ("def reaches_goal(arm, goal, starts, beta, tol, max_iter):\n    out = []\n"
+         "    for phi in starts:\n        phi, stuck = np.array(phi, dtype=float), False\n"
+         "        for _ in range(max_iter):\n"
+         "            e = arm.end_effector(phi)\n            if np.linalg.norm(goal - e) <= tol:\n"
+         "                break\n            try:\n"
+         "                phi = phi + np.linalg.solve(arm.jacobian(phi), beta * (goal - e))\n"
+         "            except np.linalg.LinAlgError:\n                stuck = True\n"
+         "                break\n"
+         "        miss = np.linalg.norm(goal - arm.end_effector(phi))\n"
+         "        out.append({} if stuck else miss <= tol)\n"
+         "    return {}\n")
 
 MISTAKES = [
     ("forward_difference",
@@ -311,6 +324,10 @@ MISTAKES = [
     ("singular_angle", SING.format("1e-3", "(a + b) / 2"), "narrow the bracket"),
     ("singular_angle", SING.format("1e-9", "hi"), "an end of the interval"),
     ("singular_angle", SING.format("1e-9", "np.array(phi)"), "not the whole pose"),
+    ("reaches_goal", REACH.format("False", "np.array(out, dtype=float)"), None),
+    ("reaches_goal", REACH.format("False", "1.0 - np.array(out, dtype=float)"),
+     "yours are the other way round"),
+    ("reaches_goal", REACH.format("True", "np.array(out, dtype=float)"), "that start is a 0"),
 ]
 
 
@@ -378,6 +395,17 @@ def test_a_measured_step_is_judged_by_the_v_and_says_how_far_off_it_is():
     assert res.n_passed == 0
     assert "times the bottom of its V" in res.message
     assert "the tolerance is 30 times, so good steps run from" in res.message
+
+
+def test_a_loop_that_raises_on_a_singular_start_costs_only_those_cases():
+    code = REACH.replace("            try:\n", "            if True:\n").replace(
+        "            except np.linalg.LinAlgError:\n                stuck = True\n"
+        "                break\n", "")
+    res = check("reaches_goal", define(code.format("False", "np.array(out, dtype=float)"))[
+        "reaches_goal"], quiet=True)
+    assert 0 < res.n_passed < res.n_cases
+    assert "raised LinAlgError: Singular matrix" in res.message
+    assert "hint: from a singular start" in res.message
 
 
 def test_dividing_by_zero_in_the_transpose_step_is_named():

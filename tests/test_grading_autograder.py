@@ -94,6 +94,8 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
      "forgot the parent transform"),
     ("04_jacobian_3d_coarse_scan", "singular_angle", "jacobian_3d", "det J changes sign"),
     ("05_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
+    ("05_ik_loop_singular_start_raises", "reaches_goal", "solve_ik_loop",
+     "from a singular start"),
     ("07_full_pose_wrong_frame", "orientation_error", "orientation_rows",
      "R_eᵀ R_g is the turn in the end effector's own frame"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "orientation_error",
@@ -179,11 +181,11 @@ def test_csv_summary_and_run_time(graded):
     by_name, out_csv, stdout, seconds = graded
     with open(out_csv, encoding="utf-8", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == len(by_name) == 34
+    assert len(rows) == len(by_name) == 35
     assert {row["status"] for row in rows} == {"graded", "rejected"}
     row = next(row for row in rows if row["submission"].endswith("03_arm_2d_degrees.ipynb"))
     assert float(row["jacobian_2d"]) == 2.0 and float(row["fk_2d"]) < 1.0
-    assert "graded 34 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
+    assert "graded 35 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
     graded_times = [r["execution_time"] for r in by_name.values()
                     if r["extra_data"]["status"] == "graded"]
     assert max(graded_times) < 30 and seconds < 180

@@ -74,6 +74,7 @@ FLAGGED: Mapping[str, frozenset[str]] = {
                                  "jacobian_at", "numerical_jacobian"}),
     "ik_step": frozenset({"solve_ik", "solve_ik_batch", "step_inverse", "descend"}),
     "solve_ik_loop": frozenset({"solve_ik", "solve_ik_batch", "descend", "with_restarts"}),
+    "reaches_goal": frozenset({"solve_ik", "solve_ik_batch", "descend", "with_restarts"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),
     "dls_step": frozenset({"step_dls", "solve_ik", "solve_ik_batch"}),
     "orientation_rows": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",

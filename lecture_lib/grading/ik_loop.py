@@ -1,4 +1,5 @@
-"""Exercise 05_ik_loop: the lecture's basic Jacobian IK loop, Δe = β (g − e), ΔΦ = J⁻¹ Δe."""
+"""Exercise 05_ik_loop: the lecture's basic Jacobian IK loop, Δe = β (g − e), ΔΦ = J⁻¹ Δe, and
+the start poses from which it reaches the goal."""
 
 from __future__ import annotations
 
@@ -133,5 +134,104 @@ LOOP = Task(
          "append Φ.",
     compare=_loop_compare, returns="an ndarray of shape (iterations + 1, M)")
 
+
+
+# --- task 3: from which starts the loop reaches the goal ------------------------------------
+
+def _reaches(arm: PlanarArm, goal: FloatArray, phi0: FloatArray, beta: float, tol: float,
+             max_iter: int) -> bool:
+    """Whether the lecture's plain loop (the library's, with no clamp, no restart and no
+    early give-up) ends within ``tol`` of the goal."""
+    r = solve_ik(arm, goal, phi0=phi0, method="inverse", beta=beta, tol=tol,
+                 max_iter=max_iter, max_step=NO_CLAMP, restarts=0, patience=max_iter + 1)
+    return r.status == "converged"
+
+
+def _raises(arm: PlanarArm, phi: FloatArray) -> bool:
+    """Whether J ΔΦ = Δe cannot be solved at all at ``phi`` (J singular to the last bit)."""
+    try:
+        np.linalg.solve(arm.jacobian(phi), np.ones(2))
+    except np.linalg.LinAlgError:
+        return True
+    return False
+
+
+def _steady(arm: PlanarArm, goal: FloatArray, phi0: FloatArray, beta: float, tol: float,
+            max_iter: int) -> bool | None:
+    """The outcome from ``phi0``, or ``None`` if it is not clear-cut: a start whose J is
+    singular without ``np.linalg.solve`` failing on it, or one where moving the start by
+    1e-9 or the tolerance by a millionth changes the outcome."""
+    if _raises(arm, phi0):
+        return False
+    if np.linalg.cond(arm.jacobian(phi0)) > 1e8:
+        return None
+    nudges = [(np.zeros(2), tol), (np.array([1e-9, -1e-9]), tol),
+              (np.array([-1e-9, 1e-9]), tol), (np.zeros(2), tol * (1 - 1e-6)),
+              (np.zeros(2), tol * (1 + 1e-6))]
+    runs = {_reaches(arm, goal, phi0 + d, beta, t, max_iter) for d, t in nudges}
+    return runs.pop() if len(runs) == 1 else None
+
+
+def reach_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    fixed: list[tuple[list[float], list[float], list[list[float]], float, float, int, str]] = [
+        ([1.0, 1.0], [1.0, 1.0], [[0.3, 0.9], [0.0, 0.0], [1.0, 0.5]], 0.5, 1e-6, 100,
+         "the start [0, 0] is the arm stretched along x"),
+        ([1.0, 1.0], [2.5, 0.5], [[0.3, 0.9], [-1.0, 2.0]], 0.5, 1e-6, 100,
+         "the goal is out of reach"),
+        ([1.0, 0.8], [1.0, 1.0], [[-0.3, 1.2], [0.0, 0.0]], 0.1, 1e-6, 20,
+         "β = 0.1 with only max_iter = 20 steps"),
+        ([1.0, 0.8], [1.0, 1.0], [[-0.3, 1.2], [2.0, -1.0], [0.0, 0.0]], 1.0, 1e-6, 20,
+         "the same with β = 1")]
+    draws = [(lengths, np.array(goal), [np.array(p) for p in starts], beta, tol, max_iter, about)
+             for lengths, goal, starts, beta, tol, max_iter, about in fixed]
+    n_fixed = len(draws)
+    while len(draws) < n_fixed + (8 if hidden else 4):
+        lengths, arm, phi, goal = _draw(rng)
+        if rng.random() < 0.25:  # a goal beyond the reach
+            goal = np.round(goal / np.linalg.norm(goal) * (sum(lengths) + rng.uniform(0.1, 0.5)),
+                            3)
+        starts = [phi] + [np.round(rng.uniform(-np.pi, np.pi, 2), 3) for _ in range(2)]
+        if rng.random() < 0.5:
+            starts.insert(int(rng.integers(len(starts) + 1)), np.array([0.0, 0.0]))
+        draws.append((lengths, goal, starts, round(float(rng.uniform(0.4, 1.0)), 2), 1e-6,
+                      int(rng.choice([10, 100])), ""))
+    cases: list[Case] = []
+    for n, (lengths, goal, starts, beta, tol, max_iter, about) in enumerate(draws):
+        arm = planar_arm(lengths)
+        outcomes = [_steady(arm, goal, p, beta, tol, max_iter) for p in starts]
+        if n >= n_fixed:  # keep the clear-cut starts of a random draw
+            starts = [p for p, o in zip(starts, outcomes, strict=True) if o is not None]
+            outcomes = [o for o in outcomes if o is not None]
+            if not starts:
+                continue
+        expected = np.array(outcomes, dtype=float)
+        singular = np.array([_raises(arm, p) for p in starts])
+        mistakes = {
+            "1 means your loop reaches the goal (||g - e|| <= tol when it stops), 0 that it "
+            "does not: yours are the other way round.": 1.0 - expected,
+            "from a singular start (J not invertible) the loop cannot take a single step, so "
+            "it does not reach the goal: that start is a 0.": np.where(singular, 1.0, expected),
+        }
+        label = case_label(n, n_fixed) if n < n_fixed else f"random case {len(cases) - n_fixed + 1}"
+        cases.append(Case(
+            label, {"arm": arm, "goal": goal, "starts": np.array(starts), "beta": beta,
+                    "tol": tol, "max_iter": max_iter}, expected, mistakes, about,
+            shown=_arm_show(lengths, goal=goal, starts=np.array(starts), beta=beta, tol=tol,
+                            max_iter=max_iter)))
+    return cases
+
+
+REACHES = Task(
+    name="reaches_goal", exercise=EXERCISE,
+    title="from which start poses your loop reaches the goal",
+    weight=1.0, timeout=5.0, make_cases=reach_cases, rtol=0.0, atol=1e-9,
+    hint="run your solve_ik_loop once per start; 1 if the end effector of its last pose is "
+         "within tol of the goal, else 0 (also when the loop cannot even start).",
+    returns="an ndarray of one 0 or 1 per start",
+    error_hints={"LinAlgError": "from a singular start (J singular, e.g. the arm stretched) "
+                                "J ΔΦ = Δe has no solution and np.linalg raises LinAlgError: "
+                                "the loop cannot start, so that start does not reach the goal. "
+                                "Catch the error and count it as a 0."})
+
 #: The tasks of this exercise, in the order the notebook asks for them.
-TASKS = (STEP, LOOP)
+TASKS = (STEP, LOOP, REACHES)
