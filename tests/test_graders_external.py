@@ -197,7 +197,7 @@ def test_every_mistake_scores_the_same_partial_credit_in_all_three(graded, cases
             if kind not in ("source", "stub", "pasted"):
                 assert 0 < sum(kit.values()) < sum(t.weight for t in EXERCISES[exercise])
                 compared += 1
-    assert compared == len(MISTAKES) == 13
+    assert compared == len(MISTAKES) == 14
 
 
 def test_nbgrader_releases_what_ik_release_writes(graded):

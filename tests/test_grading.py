@@ -145,6 +145,7 @@ FIXTURE_MISTAKES = [
     ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
     ("05_ik_loop_singular_start_raises", "reaches_goal",
      "from a singular start (J singular, e.g. the arm stretched)"),
+    ("06_beyond_inverse_largest_sigma", "dls_gain", "the biggest σ does not give the biggest step"),
     ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
     ("08_null_space_j_jplus", "null_space_projector", "J J⁺ instead of J⁺ J"),
@@ -230,6 +231,7 @@ REACH = ("def reaches_goal(arm, goal, starts, beta, tol, max_iter):\n    out = [
          "        miss = np.linalg.norm(goal - arm.end_effector(phi))\n"
          "        out.append({} if stuck else miss <= tol)\n"
          "    return {}\n")
+GAIN = "def dls_gain(J, damping):\n    s = np.linalg.svd(J, compute_uv=False)\n    return {}\n"
 
 MISTAKES = [
     ("forward_difference",
@@ -328,6 +330,17 @@ MISTAKES = [
     ("reaches_goal", REACH.format("False", "1.0 - np.array(out, dtype=float)"),
      "yours are the other way round"),
     ("reaches_goal", REACH.format("True", "np.array(out, dtype=float)"), "that start is a 0"),
+    ("dls_gain", GAIN.format("float(np.max(s / (s**2 + damping**2)))"), None),
+    ("dls_gain", "def dls_gain(J, damping):\n"  # measured: many unit Δe through the step
+                 "    t = np.linspace(0, 2 * np.pi, 20001)\n"
+                 "    if len(J) == 2:\n        de = np.array([np.cos(t), np.sin(t)])\n"
+                 "    else:\n        de = np.random.default_rng(0).normal(size=(len(J), 400000))\n"
+                 "        de /= np.linalg.norm(de, axis=0)\n"
+                 "    A = J @ J.T + damping**2 * np.eye(len(J))\n"
+                 "    return np.linalg.norm(J.T @ np.linalg.solve(A, de), axis=0).max()\n", None),
+    ("dls_gain", GAIN.format("1 / (2 * damping)"), "1/(2λ) is only a bound"),
+    ("dls_gain", GAIN.format("float(np.max(s / (s**2 + damping)))"), "the damping enters squared"),
+    ("dls_gain", GAIN.format("1 / s[-1]"), "that is 1/σ_min"),
 ]
 
 

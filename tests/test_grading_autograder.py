@@ -96,6 +96,8 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
     ("05_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
     ("05_ik_loop_singular_start_raises", "reaches_goal", "solve_ik_loop",
      "from a singular start"),
+    ("06_beyond_inverse_largest_sigma", "dls_gain", "dls_step",
+     "the biggest σ does not give the biggest step"),
     ("07_full_pose_wrong_frame", "orientation_error", "orientation_rows",
      "R_eᵀ R_g is the turn in the end effector's own frame"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "orientation_error",
@@ -181,11 +183,11 @@ def test_csv_summary_and_run_time(graded):
     by_name, out_csv, stdout, seconds = graded
     with open(out_csv, encoding="utf-8", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == len(by_name) == 35
+    assert len(rows) == len(by_name) == 36
     assert {row["status"] for row in rows} == {"graded", "rejected"}
     row = next(row for row in rows if row["submission"].endswith("03_arm_2d_degrees.ipynb"))
     assert float(row["jacobian_2d"]) == 2.0 and float(row["fk_2d"]) < 1.0
-    assert "graded 35 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
+    assert "graded 36 submission(s)" in stdout and "✗" in stdout and "✓" in stdout
     graded_times = [r["execution_time"] for r in by_name.values()
                     if r["extra_data"]["status"] == "graded"]
     assert max(graded_times) < 30 and seconds < 180
@@ -194,6 +196,6 @@ def test_csv_summary_and_run_time(graded):
 def test_one_submission_writes_one_gradescope_result(tmp_path):
     source = ROOT / "exercises" / "source" / "06_beyond_inverse.ipynb"
     payload, _, _, _ = run_grader(tmp_path, source)
-    assert "submissions" not in payload and payload["score"] == payload["max_score"] == 3.0
+    assert "submissions" not in payload and payload["score"] == payload["max_score"] == 4.0
     head = summary(payload).splitlines()[0]
-    assert head.startswith("06_beyond_inverse.ipynb  [06_beyond_inverse]  3 / 3")
+    assert head.startswith("06_beyond_inverse.ipynb  [06_beyond_inverse]  4 / 4")

@@ -77,6 +77,7 @@ FLAGGED: Mapping[str, frozenset[str]] = {
     "reaches_goal": frozenset({"solve_ik", "solve_ik_batch", "descend", "with_restarts"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),
     "dls_step": frozenset({"step_dls", "solve_ik", "solve_ik_batch"}),
+    "dls_gain": frozenset({"step_dls", "solve_ik", "solve_ik_batch"}),
     "orientation_rows": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
                                    "jacobian_at", "joint_axes", "kinematics",
                                    "_orientation_rows"}),

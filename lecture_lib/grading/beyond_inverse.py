@@ -1,5 +1,5 @@
 """Exercise 06_beyond_inverse: when J⁻¹ does not exist: the transpose step and damped least
-squares."""
+squares, and how far one DLS step can go where J⁻¹'s would explode."""
 
 from __future__ import annotations
 
@@ -113,5 +113,56 @@ DLS = Task(
          "then J.T @ np.linalg.solve(A, de).",
     returns="an ndarray of shape (M,)")
 
+
+
+# --- task 3: how far one DLS step can go ----------------------------------------------------
+
+def _dls_matrix(J: FloatArray, damping: float) -> FloatArray:
+    """The library's DLS step as a matrix: column k is the step for Δe = the k-th unit vector."""
+    N = J.shape[0]
+    D: FloatArray = step_dls(np.repeat(J[None], N, axis=0), np.eye(N),
+                             np.full(N, float(damping))).T
+    return D
+
+
+def gain_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
+    arm2 = planar_arm([1.0, 1.0])
+    systems = _systems(rng, hidden)
+    systems.insert(2, (arm2.jacobian([0.0, 0.1]), np.zeros(2), 0.1,
+                       "next to the stretched arm: σ₂ ≈ 0.045, J⁻¹ would multiply by 22"))
+    systems.insert(3, (arm2.jacobian([0.3, 0.9]), np.zeros(2), 0.5, "λ = 0.5, between the σᵢ"))
+    cases: list[Case] = []
+    for i, (J, _, damping, about) in enumerate(systems):
+        J = np.round(np.asarray(J, dtype=float), 6)
+        sigma = np.linalg.svd(J, compute_uv=False)
+        lam = float(damping)
+        D = _dls_matrix(J, lam)
+        mistakes = {
+            "1/(2λ) is only a bound: a DLS step reaches it only if some σᵢ equals λ exactly. "
+            "Which of J's singular directions gets the largest factor here?": 1.0 / (2.0 * lam),
+            "the biggest σ does not give the biggest step: σ/(σ² + λ²) peaks at σ = λ, so "
+            "look at every singular value.": sigma[0] / (sigma[0] ** 2 + lam**2),
+            "the damping enters squared: σ/(σ² + λ²), not σ/(σ² + λ).":
+                float(np.max(sigma / (sigma**2 + lam))),
+            "that adds up every direction (the Frobenius norm); one step goes one way: the "
+            "largest |ΔΦ| for |Δe| = 1 is the largest singular value of the step's matrix.":
+                float(np.linalg.norm(D)),
+        }
+        if sigma[-1] > 1e-9:
+            mistakes["that is 1/σ_min, the undamped gain of J⁻¹ or J⁺; DLS divides by "
+                     "σ² + λ², never by σ alone."] = 1.0 / sigma[-1]
+        cases.append(Case(case_label(i, 6), {"J": J, "damping": lam},
+                          float(np.linalg.norm(D, 2)), mistakes, about))
+    return cases
+
+
+GAIN = Task(
+    name="dls_gain", exercise=EXERCISE,
+    title="the largest |ΔΦ| one DLS step can take for |Δe| = 1",
+    weight=1.0, timeout=3.0, make_cases=gain_cases, rtol=1e-4, atol=1e-9,
+    hint="in the SVD, DLS multiplies Δe's part along uᵢ by σᵢ/(σᵢ² + λ²); the largest step "
+         "puts all of Δe on the direction where that factor is largest.",
+    returns="a float")
+
 #: The tasks of this exercise, in the order the notebook asks for them.
-TASKS = (TRANSPOSE, DLS)
+TASKS = (TRANSPOSE, DLS, GAIN)
