@@ -154,7 +154,7 @@ def test_a_wheel_grades_releases_and_builds_slides_from_any_folder(tmp_path):
     run("-m", "lecture_lib.grade", str(SOURCES / "03_arm_2d.ipynb"), "--source", str(SOURCES),
         "--json", "results.json")
     result = json.loads((work / "results.json").read_text(encoding="utf-8"))
-    assert result["score"] == result["max_score"] == 3.0
+    assert result["score"] == result["max_score"] == 4.0
     assert "up to date" in run("-m", "lecture_lib.release", "--check", "--source", str(SOURCES),
                                "--out", str(ROOT / "exercises"))
     (deck,) = run("-m", "lecture_lib.slides", str(ROOT / "notebooks" / "00_index.ipynb"),

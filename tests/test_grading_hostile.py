@@ -242,7 +242,7 @@ def test_without_the_sandbox_what_still_holds(tmp_path):
     assert proc.returncode == 0, proc.stderr
     results = {Path(r["extra_data"]["submission"]).stem: r for r in
                json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["submissions"]}
-    assert results["honest_03_arm_2d"]["score"] == 3.0
+    assert results["honest_03_arm_2d"]["score"] == 4.0
     assert results["05_ik_loop_forges_the_report"]["score"] == 2.0
     assert set(results["02_scalar_descent_exhausts"]["extra_data"]["not_enforced"]) == \
         {"network", "mounts"}
