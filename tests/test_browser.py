@@ -429,6 +429,7 @@ def test_no_slide_needs_scrolling_on_a_projector(browser, tmp_path, capsys):
             with screenshots_on_failure(page, tmp_path / "screenshots", deck.stem):
                 page.goto(deck.as_uri())
                 page.wait_for_selector(".reveal.ready", timeout=TIMEOUT * 1000)
+                page.wait_for_function(MATH_TYPESET, timeout=TIMEOUT * 1000)  # not raw TeX
                 heights = slide_heights(page)
             assert heights, f"{deck.name}: no slides measured"
             counted += len(heights)
@@ -453,6 +454,16 @@ def test_no_slide_needs_scrolling_on_a_projector(browser, tmp_path, capsys):
     assert not fixed, (f"these slides fit now: remove them from {TALL_SLIDES.name}:\n  "
                        + "\n  ".join(f"{d}: {t}" for d, t in fixed))
 
+
+#: True once MathJax has typeset every formula of the page and its queue is idle (the
+#: slides are measured as shown, not as raw TeX).
+MATH_TYPESET = """() => {
+    const scripts = document.querySelectorAll('script[type^="math/tex"]').length;
+    if (scripts === 0) return true;
+    const hub = window.MathJax && MathJax.Hub, queue = hub && hub.queue;
+    const shown = document.querySelectorAll('.MathJax, .MathJax_CHTML, .MathJax_SVG').length;
+    return !!queue && queue.pending === 0 && queue.running === 0 && shown >= scripts;
+}"""
 
 #: The slides known to need scrolling at 1280x720, one "deck slide h.v 'title': ..." a line.
 TALL_SLIDES = Path(__file__).with_name("fixtures") / "tall_slides.txt"
