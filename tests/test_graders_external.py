@@ -272,4 +272,5 @@ def test_the_readme_otter_commands_run_as_written(course_root):
         cwd=course_root)
     result = json.loads((course_root / "otter-results" / "results.json").read_text())
     scores = {t["name"]: t.get("score") for t in result["tests"]}
-    assert {k: scores[k] for k in ("fk_2d", "jacobian_2d")} == {"fk_2d": 1.0, "jacobian_2d": 2.0}
+    weights = {t.name: t.weight for t in EXERCISES["03_arm_2d"]}
+    assert {k: scores[k] for k in weights} == pytest.approx(weights)
