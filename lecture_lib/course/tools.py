@@ -22,7 +22,7 @@ from pathlib import Path
 
 import nbformat
 
-from ..grading import EXERCISES, Task
+from ..grading import EXERCISES, TASKS, Task
 from ..grading.scoring import case_points
 from ..grading.tasks import make_cases
 from .folders import course_folder
@@ -96,25 +96,23 @@ def _task_of(cell: nbformat.NotebookNode, kind: str) -> Task | None:
     grade_id = str(meta.get("grade_id", ""))
     if cell.cell_type != "code" or kind not in cell.metadata.get("tags", []):
         return None
-    name = grade_id.removeprefix("test_")
-    return next((t for e in EXERCISES.values() for t in e if t.name == name), None)
+    return TASKS.get(grade_id.removeprefix("test_"))
 
 
 def otter_cases(task: Task, test_code: str) -> list[nbformat.NotebookNode]:
     """One otter test cell per case of each check in ``test_code``, worth its share."""
     runs = checks_of(task.name, test_code)
-    visible = [r for r in runs if not r.hidden]
-    hidden = [r for r in runs if r.hidden]
-    if not visible or not hidden:
+    sizes = [len(make_cases(task, r.hidden, r.seed)) for r in runs]
+    n_visible = sum(n for r, n in zip(runs, sizes, strict=True) if not r.hidden)
+    n_hidden = sum(n for r, n in zip(runs, sizes, strict=True) if r.hidden)
+    if not n_visible or not n_hidden:
         raise ValueError(f"the test cell of {task.name} needs a visible and a hidden check")
-    n_visible = sum(len(make_cases(task, False, r.seed)) for r in visible)
-    n_hidden = sum(len(make_cases(task, True, r.seed)) for r in hidden)
     per_visible, per_hidden = case_points(task.weight, n_visible, n_hidden)
     cells, number = [], 0
-    for run in runs:
+    for run, size in zip(runs, sizes, strict=True):
         options = (", hidden=True" if run.hidden else "") + (
             f", seed={run.seed}" if run.seed is not None else "")
-        for index in range(len(make_cases(task, run.hidden, run.seed))):
+        for index in range(size):
             number += 1
             cells.append(nbformat.v4.new_code_cell(OTTER_CASE.format(
                 points=per_hidden if run.hidden else per_visible, hidden=run.hidden,
