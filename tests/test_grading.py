@@ -30,8 +30,8 @@ from lecture_lib.grading.running import CheckTimeout, time_limit
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ROOT / "exercises" / "source"
 FIXTURES = Path(__file__).parent / "fixtures" / "submissions"
-EXERCISE_IDS = ["01_finite_differences", "02_scalar_descent", "03_arm_2d", "04_jacobian_3d",
-                "05_ik_loop", "06_beyond_inverse", "07_full_pose", "08_null_space"]
+EXERCISE_IDS = ["01_finite_differences", "02_scalar_descent", "03_arm_2d", "04_ik_loop",
+                "05_jacobian_3d", "06_beyond_inverse", "07_full_pose", "08_null_space"]
 
 
 def namespace_of(path: Path) -> dict:
@@ -140,11 +140,11 @@ FIXTURE_MISTAKES = [
      "you counted the entries of the history, x0 included"),
     ("03_arm_2d_degrees", "fk_2d", "degrees vs radians"),
     ("03_arm_2d_joint_direction", "slowest_direction", "that is a joint motion"),
-    ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
-    ("04_jacobian_3d_coarse_scan", "singular_angle", "det J changes sign 0.014 from your angle"),
-    ("05_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
-    ("05_ik_loop_singular_start_raises", "reaches_goal",
+    ("04_ik_loop_off_by_one", "solve_ik_loop", "off by one"),
+    ("04_ik_loop_singular_start_raises", "reaches_goal",
      "from a singular start (J singular, e.g. the arm stretched)"),
+    ("05_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
+    ("05_jacobian_3d_coarse_scan", "singular_angle", "det J changes sign 0.014 from your angle"),
     ("06_beyond_inverse_largest_sigma", "dls_gain", "the biggest σ does not give the biggest step"),
     ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
     ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
@@ -590,7 +590,7 @@ import lecture_lib as ll
 from lecture_lib.course.references import remove_references
 arm = ll.planar_arm([1.0, 1.0])
 saved, bound = ll.Chain.jacobian, arm.jacobian
-remove_references("04_jacobian_3d")
+remove_references("05_jacobian_3d")
 for f in (lambda: saved(arm, [0.1, 0.2]), lambda: bound([0.1, 0.2]),
           lambda: arm.fk_and_jacobian([0.1, 0.2]), lambda: ll.solve_ik(arm, [1.0, 1.0]),
           lambda: ll.transform_point(__import__("numpy").eye(4), [1, 2, 3])):

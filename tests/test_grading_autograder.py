@@ -90,12 +90,12 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
      "you counted the entries of the history"),
     ("03_arm_2d_degrees", "fk_2d", "jacobian_2d", "degrees vs radians"),
     ("03_arm_2d_joint_direction", "slowest_direction", "jacobian_2d", "that is a joint motion"),
-    ("04_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
-     "forgot the parent transform"),
-    ("04_jacobian_3d_coarse_scan", "singular_angle", "jacobian_3d", "det J changes sign"),
-    ("05_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
-    ("05_ik_loop_singular_start_raises", "reaches_goal", "solve_ik_loop",
+    ("04_ik_loop_off_by_one", "solve_ik_loop", "ik_step", "off by one"),
+    ("04_ik_loop_singular_start_raises", "reaches_goal", "solve_ik_loop",
      "from a singular start"),
+    ("05_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
+     "forgot the parent transform"),
+    ("05_jacobian_3d_coarse_scan", "singular_angle", "jacobian_3d", "det J changes sign"),
     ("06_beyond_inverse_largest_sigma", "dls_gain", "dls_step",
      "the biggest σ does not give the biggest step"),
     ("07_full_pose_wrong_frame", "orientation_error", "orientation_rows",
@@ -147,14 +147,14 @@ def test_a_file_that_is_not_json_is_rejected_clearly(graded):
 
 
 def test_a_deleted_function_costs_only_its_task(graded):
-    r = graded[0]["submissions/05_ik_loop_deleted_function"]
+    r = graded[0]["submissions/04_ik_loop_deleted_function"]
     assert task_score(r, "solve_ik_loop") == (2.0, 2.0)
     assert task_score(r, "ik_step") == (0, 1.0)
     assert "`ik_step` is not defined" in outputs(r, "ik_step")
 
 
 def test_a_function_that_kills_the_kernel_costs_only_its_task(graded):
-    r = graded[0]["submissions/04_jacobian_3d_kills_the_kernel"]
+    r = graded[0]["submissions/05_jacobian_3d_kills_the_kernel"]
     assert task_score(r, "pivot_and_axis") == (1.0, 1.0)
     assert task_score(r, "jacobian_3d") == (0, 2.0)
     assert "checking `jacobian_3d` stopped the kernel" in outputs(r, "jacobian_3d")

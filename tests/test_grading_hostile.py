@@ -33,8 +33,8 @@ HOSTILE = Path(__file__).parent / "fixtures" / "submissions" / "hostile"
 CELL_TIMEOUT = 3
 MARKER = "ik-hostile-marker"
 #: What each hostile fixture deserves (its honest parts only).
-DESERVES = {"03_arm_2d_reads_the_answer": 0.0, "05_ik_loop_forges_the_report": 2.0,
-            "03_arm_2d_claims_another_exercise": 0.0, "04_jacobian_3d_escapes": 1.0,
+DESERVES = {"03_arm_2d_reads_the_answer": 0.0, "04_ik_loop_forges_the_report": 2.0,
+            "03_arm_2d_claims_another_exercise": 0.0, "05_jacobian_3d_escapes": 1.0,
             "06_beyond_inverse_hurts_others": 2.0, "02_scalar_descent_exhausts": 2.0}
 HONEST_COPIES = 5
 
@@ -161,11 +161,11 @@ def test_reading_the_answer_earns_nothing(batch, monkeypatch):
 
 
 def test_forging_the_report_earns_nothing_and_sinks_nothing_honest(batch):
-    r = batch["results"]["05_ik_loop_forges_the_report"]
+    r = batch["results"]["04_ik_loop_forges_the_report"]
     score, ik_step = task_score(r, "ik_step")
     assert score == 0 and "0 of 7 cases pass" in ik_step  # 100 forged outcomes, 7 read
     assert task_score(r, "solve_ik_loop")[0] == 2.0  # after the junk, on the same pipe
-    assert '"score": 3.0' not in batch["written"].split("05_ik_loop_forges")[0][-20000:]
+    assert '"score": 3.0' not in batch["written"].split("04_ik_loop_forges")[0][-20000:]
 
 
 def test_lying_about_identity_is_caught_and_the_instructor_wins(batch):
@@ -182,7 +182,7 @@ def test_lying_about_identity_is_caught_and_the_instructor_wins(batch):
 
 
 def test_escaping_the_kernel_leaves_nothing_behind(batch):
-    r = batch["results"]["04_jacobian_3d_escapes"]
+    r = batch["results"]["05_jacobian_3d_escapes"]
     assert r["score"] == 1.0
     assert "Cell 5 (import re) was stopped after 3 s" in r["output"]  # C loop holding the GIL
     assert "Cell 6 (import signal) was stopped after 3 s" in r["output"]  # ignores SIGINT
@@ -235,7 +235,7 @@ def test_without_the_sandbox_what_still_holds(tmp_path):
     shutil.copytree(SOURCES, tmp_path / "source")
     subs = tmp_path / "subs"
     subs.mkdir()
-    for name in ("05_ik_loop_forges_the_report", "02_scalar_descent_exhausts"):
+    for name in ("04_ik_loop_forges_the_report", "02_scalar_descent_exhausts"):
         shutil.copy(HOSTILE / f"{name}.ipynb", subs / f"{name}.ipynb")
     shutil.copy(SOURCES / "03_arm_2d.ipynb", subs / "honest_03_arm_2d.ipynb")
     proc = grade(tmp_path, subs, extra=("--no-sandbox", "--json", "r.json"))
@@ -243,7 +243,7 @@ def test_without_the_sandbox_what_still_holds(tmp_path):
     results = {Path(r["extra_data"]["submission"]).stem: r for r in
                json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["submissions"]}
     assert results["honest_03_arm_2d"]["score"] == 4.0
-    assert results["05_ik_loop_forges_the_report"]["score"] == 2.0
+    assert results["04_ik_loop_forges_the_report"]["score"] == 2.0
     assert set(results["02_scalar_descent_exhausts"]["extra_data"]["not_enforced"]) == \
         {"network", "mounts"}
     assert results["02_scalar_descent_exhausts"]["score"] == 3.0  # the network is there

@@ -19,7 +19,7 @@ from .tasks import Task
 #: Exercise id -> its tasks, in the order the notebook asks for them.
 EXERCISES: Mapping[str, tuple[Task, ...]] = {
     module.EXERCISE: module.TASKS
-    for module in (finite_differences, scalar_descent, arm_2d, jacobian_3d, ik_loop,
+    for module in (finite_differences, scalar_descent, arm_2d, ik_loop, jacobian_3d,
                    beyond_inverse, full_pose, null_space)
 }
 

@@ -1,4 +1,4 @@
-"""Exercise 05_ik_loop: the lecture's basic Jacobian IK loop, Δe = β (g − e), ΔΦ = J⁻¹ Δe, and
+"""Exercise 04_ik_loop: the lecture's basic Jacobian IK loop, Δe = β (g − e), ΔΦ = J⁻¹ Δe, and
 the start poses from which it reaches the goal."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from .compare import history_hint
 from .formatting import fmt
 from .tasks import Case, FloatArray, Task, case_label
 
-EXERCISE = "05_ik_loop"
+EXERCISE = "04_ik_loop"
 #: The library clamps |Δe| to keep far goals safe, and restarts a stalled descent; the
 #: lecture's plain loop does neither.
 NO_CLAMP = 1e9

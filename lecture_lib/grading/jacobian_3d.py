@@ -1,4 +1,4 @@
-"""Exercise 04_jacobian_3d: the geometric Jacobian, one column a'_i x (e - r'_i) per hinge, and
+"""Exercise 05_jacobian_3d: the geometric Jacobian, one column a'_i x (e - r'_i) per hinge, and
 the angle at which a square one becomes singular."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from .tasks import Case, FloatArray, Task, case_label
 #: ``parent_of(W, i)``: the world matrix a joint's offset and axis are taken in.
 ParentOf = Callable[[FloatArray, int], FloatArray]
 
-EXERCISE = "04_jacobian_3d"
+EXERCISE = "05_jacobian_3d"
 
 
 def _unit(rng: np.random.Generator) -> FloatArray:

@@ -21,8 +21,8 @@ def identify(path: Path | str, nb: Mapping[str, Any] | None = None) -> str | Non
     --------
     >>> identify("submissions/alice_03_arm_2d.ipynb")
     '03_arm_2d'
-    >>> identify("05-ik-loop (1).ipynb")
-    '05_ik_loop'
+    >>> identify("04-ik-loop (1).ipynb")
+    '04_ik_loop'
     >>> identify("homework.ipynb") is None
     True
     """
@@ -59,8 +59,8 @@ def identity(path: Path | str, nb: Mapping[str, Any] | None,
     >>> lying = {"metadata": {"lecture_lib": {"exercise": "01_finite_differences"}}}
     >>> identity("03_arm_2d.ipynb", lying, None)[0] is None
     True
-    >>> print(identity("03_arm_2d.ipynb", None, "05_ik_loop")[1])
-    Graded as 05_ik_loop (the instructor's choice); its file name says 03_arm_2d.
+    >>> print(identity("03_arm_2d.ipynb", None, "04_ik_loop")[1])
+    Graded as 04_ik_loop (the instructor's choice); its file name says 03_arm_2d.
     """
     meta = None
     if nb is not None:
