@@ -17,14 +17,44 @@ def ax():
     plt.close(fig)
 
 
-def test_picture_is_a_png_with_a_fixed_text():
+def test_picture_is_a_png_with_a_fixed_text_and_its_alt_text():
     fig, ax = plotting.new_figure(figsize=(3, 2))
     ax.plot([0, 1], [1, 0])
-    bundle = plotting.picture(fig)._repr_mimebundle_()
+    bundle, metadata = plotting.picture(fig, alt="a falling line")._repr_mimebundle_()
     assert bundle["text/plain"] == "<Figure size 300x200 with 1 Axes>"
-    assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
+    png = base64.b64decode(bundle["image/png"])
+    assert png.startswith(b"\x89PNG")
+    assert int.from_bytes(png[16:20], "big") == 3 * plotting.STILL_DPI  # 150 dpi: 450 px
+    assert metadata == {"image/png": {"alt": "a falling line"}}
     # a still is never pyplot's (no ipympl widget to close: no "No such comm" in the kernel)
     assert all(plt.figure(n) is not fig for n in plt.get_fignums())
+
+
+@pytest.mark.parametrize("alt", ["", "   ", 3])
+def test_an_alt_text_says_something(alt):
+    fig, _ = plotting.new_figure(figsize=(3, 2))
+    with pytest.raises(ValueError, match="alt must be a non-empty description"):
+        plotting.picture(fig, alt=alt)
+    with pytest.raises(ValueError, match="alt must be a non-empty description"):
+        plotting.show(fig, alt)
+
+
+def test_show_displays_the_picture_with_its_alt_text(monkeypatch):
+    shown = []
+    monkeypatch.setattr("IPython.display.display", shown.append)
+    fig, _ = plotting.new_figure(figsize=(2, 2))
+    plotting.show(fig, "an empty square")
+    (pic,) = shown
+    assert pic.alt == "an empty square" and pic.data.startswith(b"\x89PNG")
+
+
+def test_the_course_style_makes_the_palette_the_colour_cycle():
+    with matplotlib.rc_context():
+        plotting.use_course_style()
+        _, ax = plotting.new_figure()
+        lines = [ax.plot([0, 1])[0] for _ in plotting.PALETTE]
+        assert [line.get_color() for line in lines] == list(plotting.PALETTE)
+    assert plotting.METHOD_COLORS["dls"] == plotting.PALETTE[0]  # not the rc's "C0"
 
 
 def test_still_figures_have_an_agg_canvas_and_live_ones_the_backends(monkeypatch):

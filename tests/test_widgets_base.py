@@ -46,8 +46,10 @@ def test_demo_follows_its_controls_and_shows_a_still_image():
     demo.set(a=0.8)
     assert demo.state == {"a": 0.8} and demo.readout.value == "a = 0.80"
     assert list(demo.artists["line"].get_ydata()) == [0, 0.8]
-    bundle = demo._repr_mimebundle_()
+    bundle, metadata = demo._repr_mimebundle_()
     assert bundle["text/plain"] == "<test: a>"
+    # the still that stands for the demo says its state in words
+    assert metadata == {"image/png": {"alt": "Interactive demo, test. a = 0.80"}}
     assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
     assert "application/vnd.jupyter.widget-view+json" in bundle
     assert "ik-readout" in demo.readout._dom_classes

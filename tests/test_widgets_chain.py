@@ -72,8 +72,10 @@ def test_fk_demo(chain, rng):
 def test_fk_demo_default_is_planar_and_png():
     demo = widgets.fk_demo()
     assert demo.png()[:8] == b"\x89PNG\r\n\x1a\n"
-    bundle = demo._repr_mimebundle_()
+    bundle, metadata = demo._repr_mimebundle_()
     assert bundle["text/plain"] == "<forward kinematics: phi1, phi2, phi3>"
+    alt = metadata["image/png"]["alt"]
+    assert alt.startswith("Interactive demo, forward kinematics. ") and "<" not in alt
 
 
 @pytest.mark.parametrize("lengths", [[1.0, 1.0], [1.0, 0.8, 0.6]])

@@ -34,13 +34,18 @@ from .chains import (
     update_vectors,
 )
 from .common import (
+    PALETTE,
+    STILL_DPI,
     Picture,
     draw_points,
+    image_bundle,
     live_figure,
     new_figure,
     picture,
     png_bytes,
+    show,
     update_points,
+    use_course_style,
 )
 from .frames import FRAME_STYLES, FrameArtists, draw_frame, update_frame
 from .scalar import (
@@ -92,6 +97,8 @@ __all__ = [
     "FRAME_STYLES",
     "METHOD_COLORS",
     "MORE_METHOD_STYLES",
+    "PALETTE",
+    "STILL_DPI",
     "TIP_STYLES",
     "BasinArtists",
     "BasinLegend",
@@ -129,11 +136,13 @@ __all__ = [
     "draw_workspace",
     "fabrik_stages",
     "frame_chain",
+    "image_bundle",
     "live_figure",
     "mark_steps",
     "new_figure",
     "picture",
     "png_bytes",
+    "show",
     "tree_branches",
     "update_chain",
     "update_convergence",
@@ -151,4 +160,5 @@ __all__ = [
     "update_tree",
     "update_tree_goals",
     "update_vectors",
+    "use_course_style",
 ]

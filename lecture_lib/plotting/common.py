@@ -13,6 +13,7 @@ from typing import Any
 import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
+from cycler import cycler
 from matplotlib.axes import Axes
 from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -91,6 +92,24 @@ def live_figure(fig: Figure) -> Figure:
     return fig
 
 
+#: The course's colours, C0, C1, ... in order: Okabe and Ito's colour-blind-safe set (blue,
+#: orange, bluish green, vermillion, reddish purple, sky blue, yellow, black), then grey and
+#: wine. Lines that must be told apart in greyscale differ in style or marker as well.
+PALETTE = ("#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#F0E442",
+           "#000000", "#999999", "#882255")
+
+#: Stills are saved at this resolution: a 6 x 4 in figure is 900 px wide.
+STILL_DPI = 150
+
+
+def use_course_style() -> None:
+    """Make :data:`PALETTE` matplotlib's colour cycle (``"C0"``, ``"C1"``, ...).
+
+    Call it once, in a notebook's setup cell; every figure made after it uses the palette.
+    """
+    matplotlib.rcParams["axes.prop_cycle"] = cycler(color=list(PALETTE))
+
+
 def png_bytes(fig: Figure, dpi: int = 72) -> bytes:
     """The figure as it is now, as PNG bytes."""
     buf = io.BytesIO()
@@ -98,28 +117,56 @@ def png_bytes(fig: Figure, dpi: int = 72) -> bytes:
     return buf.getvalue()
 
 
+def image_bundle(png: bytes, text: str, alt: str | None
+                 ) -> tuple[dict[str, str], dict[str, Any]]:
+    """A notebook output of a PNG: its data (``image/png``, ``text/plain``) and metadata.
+
+    ``alt`` is the image's text alternative, for screen readers (JupyterLab writes it into
+    the ``<img>``'s ``alt``); None gives no metadata.
+    """
+    data = {"image/png": base64.b64encode(png).decode("ascii"), "text/plain": text}
+    metadata = {"image/png": {"alt": alt}} if alt else {}
+    return data, metadata
+
+
 class Picture:
-    """A still image of a figure for a notebook cell: PNG plus a fixed text.
+    """A still image of a figure for a notebook cell: PNG, a fixed text and an alt text.
 
     Under ``%matplotlib widget`` a plain figure would show as a live canvas whose saved
     output embeds its PNG in HTML (which nbval compares byte for byte). A Picture saves the
-    PNG as ``image/png`` (which nbval skips and every page renders) and a short,
-    deterministic ``text/plain``. The figure is closed.
+    PNG as ``image/png`` (which nbval skips and every page renders), a short, deterministic
+    ``text/plain`` and the alt text as the image's metadata. The figure is closed.
     """
 
-    def __init__(self, fig: Figure, dpi: int = 80) -> None:
+    def __init__(self, fig: Figure, dpi: int = STILL_DPI, alt: str | None = None) -> None:
+        if alt is not None and (not isinstance(alt, str) or not alt.strip()):
+            raise ValueError(f"alt must be a non-empty description of the figure, got {alt!r}")
         self.data = png_bytes(fig, dpi)
         self.text = repr(fig)
+        self.alt = alt
         plt.close(fig)
 
     def _repr_mimebundle_(self, include: object = None, exclude: object = None
-                          ) -> dict[str, str]:
-        return {"image/png": base64.b64encode(self.data).decode("ascii"), "text/plain": self.text}
+                          ) -> tuple[dict[str, str], dict[str, Any]]:
+        return image_bundle(self.data, self.text, self.alt)
 
 
-def picture(fig: Figure, dpi: int = 80) -> Picture:
-    """``fig`` as a still image: end a static plotting cell with ``ll.plotting.picture(fig)``."""
-    return Picture(fig, dpi=dpi)
+def picture(fig: Figure, alt: str | None = None, dpi: int = STILL_DPI) -> Picture:
+    """``fig`` as a still image, at :data:`STILL_DPI`: end a static plotting cell with
+    ``ll.plotting.picture(fig, alt="what the figure shows")``."""
+    return Picture(fig, dpi=dpi, alt=alt)
+
+
+def show(fig: Figure, alt: str, dpi: int = STILL_DPI) -> None:
+    """Display ``fig`` as a still image with its alt text, here in the cell's output.
+
+    For a figure shown in the middle of a cell; at a cell's end :func:`picture` does the same.
+    """
+    from IPython.display import display
+
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError(f"alt must be a non-empty description of the figure, got {alt!r}")
+    display(picture(fig, alt=alt, dpi=dpi))  # type: ignore[no-untyped-call]
 
 
 # --- 2-D or 3-D lines -----------------------------------------------------------------------

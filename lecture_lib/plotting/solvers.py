@@ -22,18 +22,21 @@ from matplotlib.typing import ColorType
 from numpy.typing import ArrayLike
 
 from .. import analysis
+from .common import PALETTE
 
 if TYPE_CHECKING:
     from ..ik import IKBatchResult
 
-#: One color per IK method, shared by every comparison figure and demo.
-METHOD_COLORS = {"inverse": "C5", "transpose": "C1", "pinv": "C2", "dls": "C0", "ccd": "C4",
-                 "sdls": "#E69F00", "fabrik": "#009E73"}
+#: One color per IK method, shared by every comparison figure and demo (from
+#: :data:`~lecture_lib.plotting.common.PALETTE`, whatever matplotlib's colour cycle is).
+METHOD_COLORS = {"inverse": PALETTE[5], "transpose": PALETTE[1], "pinv": PALETTE[2],
+                 "dls": PALETTE[0], "ccd": PALETTE[4], "sdls": PALETTE[1], "fabrik": PALETTE[2]}
 
 #: The classes of a basins picture: (name, color), indexed by
 #: :func:`~lecture_lib.analysis.basin_labels`.
 BASIN_CLASSES = tuple(zip(analysis.BASIN_NAMES,
-                          ("#4c9be8", "#f5a142", "#222222", "#d62728", "#9a9a9a", "#9467bd"),
+                          (PALETTE[5], PALETTE[1], PALETTE[7], PALETTE[3], PALETTE[8],
+                           PALETTE[4]),
                           strict=True))
 
 

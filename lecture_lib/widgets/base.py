@@ -10,7 +10,8 @@ with the new values, never inside itself.
 
 from __future__ import annotations
 
-import base64
+import html
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -22,7 +23,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 from ..chain import Chain
-from ..plotting import live_figure, png_bytes
+from ..plotting import image_bundle, live_figure, png_bytes
 from .live import Blitter, GoalDrag, artists_in, blit_default, play_control, save_gif
 
 AnyChain = TypeVar("AnyChain", bound=Chain)
@@ -308,9 +309,15 @@ class Demo:
         """The figure as it is now, as PNG bytes."""
         return png_bytes(self.fig, dpi)
 
+    def alt_text(self) -> str:
+        """The demo's state in words, for the still image that stands for it when the
+        notebook is read without a kernel: its title, then its readout as plain text."""
+        text = html.unescape(re.sub(r"<[^>]+>", " ", self.readout.value))
+        return f"Interactive demo, {self.title}. " + " ".join(text.split())
+
     def _repr_mimebundle_(self, include: object = None, exclude: object = None
-                          ) -> dict[str, Any]:
+                          ) -> tuple[dict[str, Any], dict[str, Any]]:
         bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
-        bundle["text/plain"] = f"<{self.title}: {', '.join(self.controls)}>"
-        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
-        return bundle
+        image, metadata = image_bundle(self.png(), f"<{self.title}: {', '.join(self.controls)}>",
+                                       self.alt_text())
+        return {**bundle, **image}, metadata
