@@ -638,12 +638,13 @@ class PlanarArm(Chain):
         if np.abs(phi).max(initial=0.0) > 1e9:  # so huge that their running sum could overflow
             phi = np.remainder(phi, 2.0 * np.pi)
         theta = np.cumsum(phi, axis=-1)
+        cos, sin = np.cos(theta), np.sin(theta)
         links = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
-        links[..., 1:, 0] = self._lengths * np.cos(theta)
-        links[..., 1:, 1] = self._lengths * np.sin(theta)
+        links[..., 1:, 0] = self._lengths * cos
+        links[..., 1:, 1] = self._lengths * sin
         ends = np.cumsum(links, axis=-2)
         axes = self._up if phi.ndim == 1 else np.broadcast_to(self._up, (*phi.shape, 3))
-        c, s = np.cos(theta[..., -1]), np.sin(theta[..., -1])
+        c, s = cos[..., -1], sin[..., -1]  # the last link's direction: R_e turns by Σ φᵢ
         R = np.zeros((*phi.shape[:-1], 3, 3))
         R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1], R[..., 2, 2] = c, -s, s, c, 1.0
         return Kinematics(ends[..., :-1, :], axes, ends[..., -1, :], R)

@@ -77,6 +77,14 @@ def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: F
     stationary = dot(grad, grad) <= STATIONARY**2 * sum_of_squares(J) * dot(r, r)
     stuck = stationary | (since >= patience) | (beyond & (error <= floor))
     done = (error <= tol) & (angle <= angle_tol)
+    if r.ndim == 1:  # one goal: the same rules on plain numbers (no array calls)
+        if done:
+            return np.array(CONVERGED)
+        if stuck:
+            return np.array(UNREACHABLE if beyond else STALLED)
+        if method == "inverse" and not np.linalg.cond(J) < SINGULAR_COND:
+            return np.array(SINGULAR)
+        return np.array(MAX_ITER if last else GO_ON)
     code = np.where(done, CONVERGED,
                     np.where(stuck, np.where(beyond, UNREACHABLE, STALLED), GO_ON))
     if method == "inverse":
