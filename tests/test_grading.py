@@ -105,6 +105,70 @@ def test_every_known_mistake_differs_from_the_answer(name):
         assert differs, f"{name}: the mistake {hint!r} always equals the answer"
 
 
+def hints_of(name: str) -> set[str]:
+    """Every hint the task can give from its own data: its general hint, each known
+    mistake's (of the visible and the hidden cases, and of a loop's first step), the wrong
+    directions it names and the hints for exceptions."""
+    task = get_task(name)
+    cases = [*task.make_cases(np.random.default_rng(1), False),
+             *task.make_cases(np.random.default_rng(2), True)]
+    return ({task.hint, *task.error_hints.values()}
+            | {h for c in cases for h in c.mistakes}
+            | {h for c in cases for h in c.extra.get("step_mistakes", {})}
+            | {h for c in cases for h, _ in c.extra.get("wrong", [])}) - {""}
+
+
+#: What solution code looks like in a hint: a numpy call, an operator of Python's own, a
+#: slice, a `def` or an augmented assignment.
+CODE = re.compile(r"\bnp\.\w+(\.\w+)*\(|\.T\b|\s@\s|\*\*|\+=|-=|\[\s*-?\d*\s*:|\bdef\b")
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+def test_no_hint_hands_out_the_solutions_code(name):
+    """Hints explain the mistake and point to the lecture; they never give a line of the
+    answer: no code, and no line of the instructor's solution."""
+    solutions = {}
+    for src in SOURCES.glob("*.ipynb"):
+        solutions.update(solution_cells(nbformat.read(src, as_version=4)))
+    lines = {ln.strip() for ln in solutions[name].splitlines()
+             if len(ln.strip()) >= 10 and not ln.strip().startswith(("#", "def ", '"""'))}
+    for hint in hints_of(name):
+        assert not CODE.search(hint), f"{name}: the hint {hint!r} holds code"
+        assert not [ln for ln in lines if ln in hint], f"{name}: {hint!r} quotes the solution"
+
+
+def heading_text(line: str) -> str:
+    """A markdown heading as a hint quotes it: no '#', no '$', TeX's letters as Unicode."""
+    text = line.lstrip("#").strip()
+    text = re.sub(r"\\(mathbf|mathrm|text)\{([^}]*)\}", r"\2", text)
+    for tex, char in (("\\Delta", "Δ"), ("\\partial", "∂"), ("\\phi", "φ"), ("\\lambda", "λ"),
+                      ("\\Phi", "Φ"), ("_", ""), ("$", ""), ("\\,", " "), ("^{-1}", "⁻¹")):
+        text = text.replace(tex, char)
+    return " ".join(text.split())
+
+
+#: "notebook 06, 'Choosing Δe' and 'Basic Jacobian IK Technique'": the number, the names.
+QUOTED = re.compile(r"notebook (\d\d), ((?:'.+?'(?= and |\)|,|\.|$)(?: and )?)+)")
+
+
+def test_every_notebook_section_a_hint_cites_exists():
+    """A hint that says "notebook 06, 'Choosing Δe'" points at a heading of that notebook."""
+    headings: dict[str, set[str]] = {}
+    for path in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"):
+        nb = nbformat.read(path, as_version=4)
+        headings[path.name[:2]] = {heading_text(ln) for c in nb.cells if c.cell_type == "markdown"
+                                   for ln in c.source.splitlines() if ln.startswith("#")}
+    cited = 0
+    for name in TASKS:
+        for hint in hints_of(name):
+            for number, sections in re.findall(QUOTED, hint):
+                for section in re.findall(r"'(.+?)'(?= and |\)|,|\.|$)", sections):
+                    cited += 1
+                    assert section in headings[number], \
+                        f"{name}: notebook {number} has no section {section!r}"
+    assert cited >= 10
+
+
 # --- the reference solutions pass -----------------------------------------------------------
 
 

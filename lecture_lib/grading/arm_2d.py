@@ -61,8 +61,8 @@ def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         s1, c1, s12, c12 = np.sin(p1), np.cos(p1), np.sin(p1 + p2), np.cos(p1 + p2)
         s2, c2 = np.sin(p2), np.cos(p2)
         mistakes = {
-            "wrong sign: ∂e_x/∂φ = -(...) sin(...) and ∂e_y/∂φ = +(...) cos(...), since "
-            "d/dφ cos φ = -sin φ.": -J,
+            "wrong sign: d/dφ cos φ = -sin φ, but d/dφ sin φ = +cos φ. Check the sign of each "
+            "entry: turning φ1 up moves the tip counter-clockwise about the base.": -J,
             "your columns are swapped: column i must be ∂e/∂φ_i, so column 1 belongs to φ1.":
                 J[:, ::-1],
             "rows and columns are swapped (J transposed): J[i, j] = ∂e_i/∂φ_j, so row 0 is "
@@ -71,7 +71,7 @@ def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
             "l2 cos(φ1 + φ2), not l2 cos φ2.":
                 np.array([[-l1 * s1 - l2 * s2, -l2 * s2], [l1 * c1 + l2 * c2, l2 * c2]]),
             "column 1 must include the second link too: turning φ1 swings the whole arm, "
-            "so ∂e_x/∂φ1 = -l1 sin φ1 - l2 sin(φ1 + φ2).":
+            "both links, so both terms of e_x and of e_y change with φ1.":
                 np.array([[-l1 * s1, -l2 * s12], [l1 * c1, l2 * c12]]),
             "degrees vs radians: phi is already in radians; do not convert it.":
                 planar_arm(lengths).jacobian(np.radians(phi)),
@@ -86,15 +86,18 @@ FK = Task(
     name="fk_2d", exercise=EXERCISE,
     title="e = f(Φ) for the two-link arm",
     weight=1.0, timeout=2.0, make_cases=fk_cases, rtol=1e-7, atol=1e-9,
-    hint="e_x = l1 cos φ1 + l2 cos(φ1 + φ2), e_y = l1 sin φ1 + l2 sin(φ1 + φ2).",
+    hint="the end effector is the two links added as vectors, each of its length and "
+         "pointing at its angle in the world; link 2's world angle adds up the angles along "
+         "the chain (notebook 05, 'Jacobians: a simple 2D robot arm'). Angles are in radians.",
     returns="an ndarray of shape (2,)")
 
 JACOBIAN = Task(
     name="jacobian_2d", exercise=EXERCISE,
     title="J(e, Φ) for the two-link arm",
     weight=2.0, timeout=2.0, make_cases=jacobian_cases, rtol=1e-7, atol=1e-9,
-    hint="differentiate e_x and e_y by φ1 (column 0) and by φ2 (column 1); "
-         "d/dφ1 of cos(φ1 + φ2) is -sin(φ1 + φ2).",
+    hint="column i is ∂e/∂φᵢ, how the tip moves when only φᵢ turns (notebook 05, "
+         "'Jacobians: ∂e/∂φ1'): differentiate both formulas of task 1 by each angle in turn, "
+         "minding that φ1 sits inside both terms (the chain rule).",
     returns="an ndarray of shape (2, 2)")
 
 

@@ -58,14 +58,16 @@ def dls_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         mistakes = {
             "the damping enters squared: J Jᵀ + λ² I, not J Jᵀ + λ I.":
                 J.T @ np.linalg.solve(JJt + damping * np.eye(N), de),
-            "that is the undamped step J⁺ Δe (the pseudo-inverse): add λ² I to J Jᵀ before "
-            "solving.": np.linalg.pinv(J) @ de,
+            "that is the undamped step J⁺ Δe (the pseudo-inverse): the damping λ is "
+            "missing, and it is what keeps the step bounded near a singular pose.":
+                np.linalg.pinv(J) @ de,
             "add λ² I, do not subtract it: the damping makes J Jᵀ + λ² I safely invertible.":
                 J.T @ np.linalg.solve(JJt - damping**2 * np.eye(N), de),
-            "you forgot the Jᵀ in front: ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe has one entry per joint.":
+            "you forgot the Jᵀ in front: the solve gives one entry per end-effector DOF, "
+            "like Δe; ΔΦ needs one entry per joint.":
                 np.linalg.solve(JJt + damping**2 * np.eye(N), de),
             "that is the plain transpose step Jᵀ Δe.": J.T @ de,
-            "wrong sign: ΔΦ should move e toward the goal, Δe = β (g - e).":
+            "wrong sign: ΔΦ should move e along Δe, toward the goal, not away from it.":
                 -_reference(J, de, damping),
         }
         cases.append(Case(case_label(i, 4), {"J": J, "de": de, "damping": damping},
@@ -85,8 +87,11 @@ def transpose_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         jjt = J @ g
         alpha = float(de @ jjt / (jjt @ jjt)) if jjt @ jjt > 1e-300 else 0.0
         mistakes = {
-            "that is Jᵀ Δe with α = 1; scale it by α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖².": g,
-            "α is upside down: α = ⟨Δe, J Jᵀ Δe⟩ / ‖J Jᵀ Δe‖², the dot product on top.":
+            "that is Jᵀ Δe with α = 1: the direction is right, its length is not. α is the "
+            "step length that brings the predicted change of e closest to Δe (notebook 10, "
+            "'The Jacobian transpose').": g,
+            "α is upside down: numerator and denominator are swapped. α grows with how much "
+            "of Δe lies along J Jᵀ Δe, and shrinks as J Jᵀ Δe gets longer.":
                 (float(jjt @ jjt / (de @ jjt)) if abs(de @ jjt) > 1e-300 else 0.0) * g,
             "wrong sign: ΔΦ should move e toward the goal, along +Jᵀ Δe.": -alpha * g,
             "that is the pseudo-inverse step J⁺ Δe; this task asks for the transpose step.":
@@ -101,16 +106,19 @@ TRANSPOSE = Task(
     name="transpose_step", exercise=EXERCISE,
     title="the transpose step ΔΦ = α Jᵀ Δe, no inverse at all",
     weight=1.0, timeout=2.0, make_cases=transpose_cases, rtol=1e-7, atol=1e-9,
-    hint="g = J.T @ de; v = J @ g; α = (de @ v) / (v @ v), or 0 when v @ v is 0; "
-         "return α * g.",
+    hint="Jᵀ Δe is the direction in which the error falls fastest; α is the step length "
+         "along it whose predicted effect, α J Jᵀ Δe, comes closest to Δe (notebook 10, 'The "
+         "Jacobian transpose'). Check the case J Jᵀ Δe = 0 (no step, not 0 / 0) and the sign.",
     returns="an ndarray of shape (M,)")
 
 DLS = Task(
     name="dls_step", exercise=EXERCISE,
     title="the damped least squares step ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe",
     weight=2.0, timeout=2.0, make_cases=dls_cases, rtol=1e-7, atol=1e-9,
-    hint="ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe: build A = J @ J.T + damping**2 * np.eye(N), "
-         "then J.T @ np.linalg.solve(A, de).",
+    hint="DLS asks for the ΔΦ that best achieves J ΔΦ ≈ Δe while keeping λ ΔΦ small; the "
+         "damping makes its N×N system solvable for every λ > 0 (notebook 10, 'Damped least "
+         "squares'). Solve that system rather than forming an inverse, and check the shape: "
+         "one entry per joint.",
     returns="an ndarray of shape (M,)")
 
 
@@ -160,8 +168,10 @@ GAIN = Task(
     name="dls_gain", exercise=EXERCISE,
     title="the largest |ΔΦ| one DLS step can take for |Δe| = 1",
     weight=1.0, timeout=3.0, make_cases=gain_cases, rtol=1e-4, atol=1e-9,
-    hint="in the SVD, DLS multiplies Δe's part along uᵢ by σᵢ/(σᵢ² + λ²); the largest step "
-         "puts all of Δe on the direction where that factor is largest.",
+    hint="one DLS step treats each singular direction of J on its own, stretching or "
+         "shrinking Δe's part along it (notebook 10, 'One filter per singular direction, "
+         "computed'): which way of Δe gets stretched most? Or measure it: send many unit Δe "
+         "through your dls_step and keep the longest ΔΦ.",
     returns="a float")
 
 #: The tasks of this exercise, in the order the notebook asks for them.

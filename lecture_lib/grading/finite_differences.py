@@ -42,14 +42,16 @@ def forward_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
     for i, (f, x, h, about) in enumerate(_inputs(rng, hidden)):
         fx, fxh = f(x), f(x + h)
         mistakes = {
-            "that is the central difference (f(x + h) - f(x - h)) / 2h; the forward one is "
-            "(f(x + h) - f(x)) / h.": derivative(f, x, h=h, method="central"),
-            "that is the backward difference (f(x) - f(x - h)) / h; the forward one steps "
-            "to x + h.": derivative(f, x, h=h, method="backward"),
+            "that is the central difference, which looks both ways; the forward one looks "
+            "only ahead, from x itself to x + h.": derivative(f, x, h=h, method="central"),
+            "that is the backward difference, which looks back to x - h; the forward one "
+            "looks ahead, to x + h.": derivative(f, x, h=h, method="backward"),
             "you forgot to divide by h: the slope is Δf / Δx.": fxh - fx,
-            "wrong sign: it is f(x + h) - f(x), the value at x + h first.": (fx - fxh) / h,
+            "wrong sign: your slope points the other way; the rise is measured in the "
+            "direction of the step, from x to x + h.": (fx - fxh) / h,
             "divide by h, not 2h: only the central difference spans 2h.": (fxh - fx) / (2 * h),
-            "Python reads `/ 2 * h` as `(... / 2) * h`: write `/ h`.": (fxh - fx) / 2 * h,
+            "Python reads `/ 2 * h` as `(... / 2) * h`, which multiplies by h; and the "
+            "forward difference's run is h alone, not 2h.": (fxh - fx) / 2 * h,
         }
         cases.append(Case(case_label(i, 3), {"f": f, "x": x, "h": h},
                           derivative(f, x, h=h, method="forward"), mistakes, about))
@@ -63,13 +65,14 @@ def central_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         mistakes = {
             "you divided by h: the central difference spans from x - h to x + h, so divide "
             "by 2h.": (fxh - fxmh) / h,
-            "Python reads `/ 2 * h` as `(... / 2) * h`: write `/ (2 * h)`.": (fxh - fxmh) / 2 * h,
-            "that is the forward difference (f(x + h) - f(x)) / h; the central one is "
-            "(f(x + h) - f(x - h)) / 2h.": derivative(f, x, h=h, method="forward"),
-            "that is the backward difference (f(x) - f(x - h)) / h; the central one uses "
-            "both neighbours.": derivative(f, x, h=h, method="backward"),
-            "wrong sign: it is f(x + h) - f(x - h), the value at x + h first.":
-                (fxmh - fxh) / (2 * h),
+            "Python reads `/ 2 * h` as `(... / 2) * h`: it divides by 2, then multiplies by "
+            "h. The whole width 2h is the run, so all of it must divide.": (fxh - fxmh) / 2 * h,
+            "that is the forward difference, which looks only ahead of x; the central one "
+            "looks both ways, from x - h to x + h.": derivative(f, x, h=h, method="forward"),
+            "that is the backward difference, which looks only back from x; the central one "
+            "uses both neighbours, x - h and x + h.": derivative(f, x, h=h, method="backward"),
+            "wrong sign: your slope points the other way; the rise is measured in the "
+            "direction of increasing x, from x - h to x + h.": (fxmh - fxh) / (2 * h),
         }
         cases.append(Case(case_label(i, 3), {"f": f, "x": x, "h": h},
                           derivative(f, x, h=h, method="central"), mistakes, about))
@@ -80,15 +83,18 @@ FORWARD = Task(
     name="forward_difference", exercise=EXERCISE,
     title="the forward difference (f(x + h) - f(x)) / h",
     weight=1.0, timeout=2.0, make_cases=forward_cases, rtol=1e-7, atol=1e-9,
-    hint="the forward difference is (f(x + h) - f(x)) / h: evaluate f twice, subtract, "
-         "divide by h.",
+    hint="the forward difference is the slope of the secant from x to one step h ahead: the "
+         "rise of f over that step, divided by its run. Compare yours with the lecture's "
+         "quotient term by term (notebook 02, 'Approximate Derivative').",
     returns="a float")
 
 CENTRAL = Task(
     name="central_difference", exercise=EXERCISE,
     title="the central difference (f(x + h) - f(x - h)) / 2h",
     weight=1.0, timeout=2.0, make_cases=central_cases, rtol=1e-7, atol=1e-9,
-    hint="the central difference is (f(x + h) - f(x - h)) / (2 h).",
+    hint="the central difference is the slope of the secant through the points one step h "
+         "behind and one step h ahead of x: its run is the whole width between them "
+         "(notebook 02, 'Three difference quotients').",
     returns="a float")
 
 

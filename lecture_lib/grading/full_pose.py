@@ -110,9 +110,10 @@ def error_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         theta = float(np.linalg.norm(v))
         mistakes = {
             "R_eᵀ R_g is the turn in the end effector's own frame; the error (like e and a'ᵢ "
-            "in J) is in world space: R_g R_eᵀ.": rotation_vector(R_e.T @ R_goal),
-            "wrong sign: that turns R_g into R_e (R_e R_gᵀ); the error turns R_e toward the "
-            "goal, R_g R_eᵀ.": rotation_vector(R_e @ R_goal.T),
+            "in J) is the turn in world space: undo R_e, then do R_g.":
+                rotation_vector(R_e.T @ R_goal),
+            "wrong sign: that turns R_g into R_e; the error turns R_e toward the goal.":
+                rotation_vector(R_e @ R_goal.T),
             "degrees vs radians: the rotation vector's length is the angle θ in radians "
             "(θ·a), like every φ in J.": np.degrees(v),
             "return the rotation vector θ·a (3 numbers), not only the angle θ.": theta,
@@ -132,7 +133,7 @@ def _error_compare(got: FloatArray, case: Case) -> str | None:
     known = any(np.shape(m) == got.shape and np.allclose(got, m) for m in case.mistakes.values())
     if case.extra["theta"] > np.pi - 0.01 and got.shape == (3,) and not known:
         return ("near θ = π, sin θ ≈ 0 and the skew part of R is ≈ 0: take the axis from the "
-                "symmetric part, (R + Rᵀ)/2 = cos θ I + (1 − cos θ) a aᵀ.")
+                "symmetric part (the task's last bullet), and only its sign from the skew part.")
     return None
 
 
@@ -140,16 +141,20 @@ ROWS = Task(
     name="orientation_rows", exercise=EXERCISE,
     title="the orientation rows of the full-pose J: a'ᵢ per hinge, 0 per slider",
     weight=1.0, timeout=3.0, make_cases=rows_cases, rtol=1e-7, atol=1e-9,
-    hint="column i is joint i's world axis a'ᵢ (from its parent's world matrix) for a hinge, "
-         "and zeros for a slider.",
+    hint="column i is how fast the end effector turns per unit φᵢ: a hinge turns everything "
+         "after it about its world axis (a direction, from its parent's world matrix), a "
+         "slider turns nothing (notebook 08, 'The orientation rows of the Jacobian' and 'A "
+         "slider's column').",
     returns="an ndarray of shape (3, M)")
 
 ERROR = Task(
     name="orientation_error", exercise=EXERCISE,
     title="the orientation error: the rotation vector of R_g R_eᵀ",
     weight=2.0, timeout=3.0, make_cases=error_cases, rtol=1e-7, atol=1e-8,
-    hint="the turn that takes R_e to R_g in world space is R = R_g R_eᵀ; its rotation vector "
-         "is θ·a, θ from the trace and a from the skew part (near π, from the symmetric part).",
+    hint="the error is the turn that takes R_e to R_g in world space (undo R_e, then do R_g), "
+         "written as its rotation vector θ·a, the log map (notebook 08, 'How far apart are two "
+         "orientations?'). Check a turn you know, and one of almost π, where the skew part "
+         "says little about the axis.",
     compare=_error_compare, returns="an ndarray of shape (3,)")
 
 #: The tasks of this exercise, in the order the notebook asks for them.

@@ -32,11 +32,12 @@ def _step_mistakes(arm: PlanarArm, phi: FloatArray, goal: FloatArray,
     J, e = arm.jacobian(phi), arm.end_effector(phi)
     de = beta * (np.asarray(goal) - e)
     return {
-        "wrong sign: Δe = β (g - e) points from e toward the goal.":
-            phi + np.linalg.solve(J, -de),
-        "you left out β: Δe = β (g - e).": phi + np.linalg.solve(J, de / beta),
-        "that is the transpose step Jᵀ Δe; this exercise uses ΔΦ = J⁻¹ Δe "
-        "(np.linalg.solve(J, de)).": phi + J.T @ de,
+        "wrong sign: Δe must point from the end effector toward the goal, so that each step "
+        "brings e closer (notebook 06, 'Choosing Δe').": phi + np.linalg.solve(J, -de),
+        "you left out β: each step asks for only the fraction β of the way to the goal "
+        "(notebook 06, 'Choosing Δe').": phi + np.linalg.solve(J, de / beta),
+        "that is the transpose step Jᵀ Δe (notebook 10); this exercise takes the lecture's "
+        "step, the ΔΦ whose predicted effect J ΔΦ is exactly Δe.": phi + J.T @ de,
         "solve J ΔΦ = Δe with J itself, not with Jᵀ.": phi + np.linalg.solve(J.T, de),
         "you returned ΔΦ; return the new pose Φ + ΔΦ.": np.linalg.solve(J, de),
     }
@@ -122,16 +123,20 @@ STEP = Task(
     name="ik_step", exercise=EXERCISE,
     title="one step Φ + J⁻¹ β (g - e)",
     weight=1.0, timeout=2.0, make_cases=step_cases, rtol=1e-7, atol=1e-9,
-    hint="e = arm.end_effector(phi), J = arm.jacobian(phi), Δe = β (g - e), "
-         "ΔΦ = np.linalg.solve(J, Δe), return phi + ΔΦ.",
+    hint="Δe is the fraction β of the way from e to the goal; ΔΦ is the joint change whose "
+         "predicted effect J ΔΦ equals Δe: solve that linear system, with J at the current "
+         "pose, rather than forming J⁻¹ (notebook 06, 'Choosing Δe' and 'Basic Jacobian IK "
+         "Technique'). The step returns the new pose, not ΔΦ.",
     returns="an ndarray of shape (M,)")
 
 LOOP = Task(
     name="solve_ik_loop", exercise=EXERCISE,
     title="the basic Jacobian IK loop, with β and a stopping rule",
     weight=2.0, timeout=5.0, make_cases=loop_cases, rtol=1e-6, atol=1e-8,
-    hint="each pass: e = FK(Φ); stop if ||g - e|| <= tol; else Φ += J⁻¹ β (g - e) and "
-         "append Φ.",
+    hint="follow the lecture's loop (notebook 06, 'Basic Jacobian IK Technique' and 'When do "
+         "we stop?'): before each step, test whether e is within tol of the goal; take the "
+         "step of task 1 from the current pose; keep every pose, the start first; stop after "
+         "max_iter steps at the latest.",
     compare=_loop_compare, returns="an ndarray of shape (iterations + 1, M)")
 
 

@@ -52,10 +52,11 @@ def pivot_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         R, t = W[:3, :3], W[:3, 3]
         r_w, a_w = transform_point(W, r), transform_direction(W, a)
         mistakes = {
-            "a'ᵢ is a direction: w = 0, so the translation must not apply to the axis "
-            "(use W[:3, :3] @ a).": np.array([r_w, R @ a + t]),
-            "r'ᵢ is a position: w = 1, so the translation W[:3, 3] applies to the pivot.":
-                np.array([R @ r, a_w]),
+            "a'ᵢ is a direction: w = 0, so only the rotation part of W_parent acts on the "
+            "axis; the translation must not (notebook 07, 'Why w matters').":
+                np.array([r_w, R @ a + t]),
+            "r'ᵢ is a position: w = 1, so W_parent's translation applies to the pivot, as well "
+            "as its rotation.": np.array([R @ r, a_w]),
             "return (r', a') in this order: the pivot first, then the axis.": np.array([a_w, r_w]),
             "use W_parent · v, not its transpose.": np.array([R.T @ r + t, R.T @ a]),
             "transform both by W_parent: the results are in world space.": np.array([r, a]),
@@ -69,7 +70,8 @@ def pivot_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
 
 def _pivot_compare(got: FloatArray, case: Case) -> str | None:
     if got.shape == (2, 4):
-        return "return 3-vectors: drop the homogeneous w component, v[:3]."
+        return ("return 3-vectors: the homogeneous w is only there for the 4×4 "
+                "multiplication; the pivot and the axis have three coordinates each.")
     return None
 
 
@@ -115,16 +117,17 @@ def jacobian_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
     for i, (chain, phi, about) in enumerate(_chains(rng, hidden)):
         J = chain.jacobian(phi)
         mistakes = {
-            "forgot the parent transform: a'ᵢ = W_parent · aᵢ and r'ᵢ = W_parent · rᵢ are in "
-            "world space, while joint.axis and joint.offset are in the parent's frame.":
+            "forgot the parent transform: joint.axis and joint.offset are in the parent's "
+            "frame, and the column needs the axis and the pivot in world space (task 1).":
                 _columns(chain, phi, lambda W, k: np.eye(4)),
             "off by one in the loop: joint i's pivot and axis come from its parent's world "
-            "matrix W[i - 1] (the identity for i = 0), not from its own W[i].":
+            "matrix, the joint before it (the identity for the base), not from its own.":
                 _columns(chain, phi, lambda W, k: W[k]),
             "off by one in the loop: W[i - 1] with i = 0 is W[-1], the last joint's matrix; "
             "the base's parent is the identity.":
                 _columns(chain, phi, lambda W, k: W[k - 1]),
-            "wrong sign: the column is a'ᵢ × (e - r'ᵢ), and a × b = -(b × a).":
+            "wrong sign: the order of a cross product matters, a × b = -(b × a); the "
+            "lecture's column crosses the axis with the lever arm, in that order.":
                 _columns(chain, phi, _parent, sign=-1.0),
             "r'ᵢ is a position: transform the offset with w = 1 (the translation applies).":
                 _columns(chain, phi, _parent, point_w=0.0),
@@ -144,15 +147,20 @@ PIVOT = Task(
     name="pivot_and_axis", exercise=EXERCISE,
     title="r'ᵢ = W_parent · rᵢ (w = 1) and a'ᵢ = W_parent · aᵢ (w = 0)",
     weight=1.0, timeout=2.0, make_cases=pivot_cases, rtol=1e-7, atol=1e-9,
-    hint="append w = 1 to the offset and w = 0 to the axis, multiply by W_parent, keep [:3].",
+    hint="r'ᵢ and a'ᵢ are the joint's offset and axis seen in world space: a position moves "
+         "with the parent's rotation and its translation, w = 1; a direction only turns, "
+         "w = 0 (notebook 07, 'Pivot and axis in world space' and 'Why w matters'). Return "
+         "two 3-vectors, the pivot first.",
     compare=_pivot_compare, returns="a tuple (r', a') of two 3-vectors")
 
 JACOBIAN = Task(
     name="jacobian_3d", exercise=EXERCISE,
     title="J, one column a'ᵢ × (e - r'ᵢ) per hinge",
     weight=2.0, timeout=3.0, make_cases=jacobian_cases, rtol=1e-7, atol=1e-9,
-    hint="for each joint i: W_parent = I (i = 0) or W[i - 1]; r' and a' from it; "
-         "column i = np.cross(a', e - r').",
+    hint="column i is how e moves when only φᵢ turns: it swings about the joint's world "
+         "axis through its world pivot, both from the joint's parent's world matrix (task 1). "
+         "Check the order of the cross product and the lever arm, from the pivot to e "
+         "(notebook 07, 'Rotational DOFs' and 'Building the Jacobian').",
     returns="an ndarray of shape (3, M)")
 
 

@@ -61,15 +61,16 @@ def projector_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
         N, M = J.shape
         P = _projector(J)
         mistakes = {
-            "J J⁺ instead of J⁺ J: I − J J⁺ works on end-effector changes (N×N); the null "
-            "space is a set of joint motions (M×M): I − J⁺ J.": np.eye(N) - J @ Jp,
-            "that is J J⁺ without the identity, and in the wrong order: the projector is "
-            "I − J⁺ J.": J @ Jp,
+            "J J⁺ instead of J⁺ J: J J⁺ works on end-effector changes (N×N); the null space "
+            "is a set of joint motions, so its projector is M×M.": np.eye(N) - J @ Jp,
+            "that is J J⁺: the wrong order (it acts on end-effector changes, N×N), and it "
+            "projects onto what J can reach, not onto the motions J does not see.": J @ Jp,
             "that is J⁺ J, the projector onto the motions that do move e; the null space is "
             "what is left, the identity minus it.": Jp @ J,
             "Jᵀ is not J⁺: JᵀJ is no projector (apply it twice and it changes); use the "
             "pseudo-inverse.": np.eye(M) - J.T @ J,
-            "wrong sign: I − J⁺J, not J⁺J − I.": -P,
+            "wrong sign: a projector leaves a motion that is already in the null space as it "
+            "is; yours turns it around.": -P,
         }
         cases.append(Case(case_label(i, 5), {"J": J}, P, mistakes, about))
     return cases
@@ -79,7 +80,7 @@ def _projector_compare(got: FloatArray, case: Case) -> str | None:
     N, M = case.inputs["J"].shape
     if N != M and got.shape == (N, N):
         return (f"your matrix is {N}×{N}, the size of J J⁺; the projector acts on joint "
-                f"motions ΔΦ, so it is M×M = {M}×{M}: use J⁺ J.")
+                f"motions ΔΦ, so it is M×M = {M}×{M}.")
     return None
 
 
@@ -95,7 +96,8 @@ def motion_cases(rng: np.random.Generator, hidden: bool) -> list[Case]:
             "does not (the projector applied to z).": z,
             "that is J⁺J z, the part of z that moves the end effector: the null motion is "
             "the rest of z.": Jp @ J @ z,
-            "wrong sign: the part of z in the null space is +(I − J⁺J) z.": -P @ z,
+            "wrong sign: the closest null motion points along z's own null-space part, not "
+            "against it.": -P @ z,
         }
         cases.append(Case(case_label(i, 5), {"J": J, "z": z}, P @ z, mistakes, about))
     return cases

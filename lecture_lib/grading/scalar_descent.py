@@ -47,13 +47,14 @@ def _step_mistakes(f: Scalar, dfdx: Scalar, x: float, goal: float,
     """Hint -> the new x that a typical wrong step gives."""
     s, fx = dfdx(x), f(x)
     return {
-        "wrong sign: step by (g - f(x)), the goal minus the value, so f moves toward g.":
-            x + beta * (fx - goal) / s,
-        "you left out β: Δx = β (g - f(x)) / f'(x).": x + (goal - fx) / s,
+        "wrong sign: your step moves f away from the goal; the gap to close runs from the "
+        "value f(x) to g.": x + beta * (fx - goal) / s,
+        "you left out β: the lecture takes only the fraction β of the tangent's full step, "
+        "to be safe (notebook 03, 'Taking Safer Steps').": x + (goal - fx) / s,
         "multiply by (df/dx)⁻¹ = 1 / f'(x): divide by the slope, do not multiply.":
             x + beta * (goal - fx) * s,
-        "that step aims at f(x) = 0; the lecture's step aims at g: use (g - f(x)).":
-            x + beta * (-fx) / s,
+        "that step aims at f(x) = 0; the lecture's step aims at the goal g: the gap to "
+        "close is the one between f(x) and g.": x + beta * (-fx) / s,
     }
 
 
@@ -113,14 +114,19 @@ STEP = Task(
     name="descent_step", exercise=EXERCISE,
     title="one step x + β (g - f(x)) / f'(x)",
     weight=1.0, timeout=2.0, make_cases=step_cases, rtol=1e-9, atol=1e-12,
-    hint="the step is x + β (g - f(x)) / f'(x), with f'(x) = dfdx(x).",
+    hint="the step goes to where the tangent line at x reaches the goal g, shortened by β "
+         "for safety (notebook 03, 'Solving f(x)=g' and 'Taking Safer Steps'). Check that it "
+         "moves f toward g, and that you return the new x, not the step.",
     returns="a float")
 
 LOOP = Task(
     name="solve_descent", exercise=EXERCISE,
     title="the lecture's loop toward f(x) = g, with β and a stopping rule",
     weight=2.0, timeout=5.0, make_cases=loop_cases, rtol=1e-8, atol=1e-10,
-    hint="each pass: test |g - f(x)| <= tol, then step x += β (g - f(x)) / f'(x) and append x.",
+    hint="follow the lecture's loop (notebook 03, 'Gradient Descent Algorithm' and 'Stopping "
+         "the Descent'): before each step, test whether f(x) is within tol of g; take the "
+         "step of task 1 from the current x; keep every x, the start first; stop after "
+         "max_iter steps at the latest.",
     compare=_loop_compare, returns="an ndarray of every x_i, starting with x0")
 
 
