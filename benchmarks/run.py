@@ -342,6 +342,8 @@ def widget_latency():
             continue
         key, control = sliders[0]
         values = np.linspace(control.min, control.max, 30)
+        if hasattr(control, "base"):  # a log slider (λ): its min and max are exponents
+            values = control.base ** values
         times, draws = [], []
         for v in values:
             settings = {**demo.values(), key: type(control.value)(v)}

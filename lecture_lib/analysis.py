@@ -1,8 +1,9 @@
 """Numbers the figures show that are not kinematics or solvers themselves.
 
-The manipulability ellipse of a Jacobian, which solution a solve from a start pose ended
-in, and the derivatives of a planar path. (Where a chain's base is and how far it reaches
-are the chain's own: :attr:`Chain.base`, :attr:`Chain.reach`, :attr:`Chain.shell`.)
+The manipulability ellipse of a Jacobian, the damped least squares filter, which solution
+a solve from a start pose ended in, and the derivatives of a planar path. (Where a chain's
+base is and how far it reaches are the chain's own: :attr:`Chain.base`,
+:attr:`Chain.reach`, :attr:`Chain.shell`.)
 Plotting and widgets draw these; nothing here draws (numpy and the library's math only).
 """
 
@@ -89,6 +90,34 @@ def manipulability_ellipse(J: ArrayLike, center: ArrayLike, n: int = 121) -> Flo
 def smallest_singular_value(J: ArrayLike) -> float:
     """σ_min of J: 0 at a singular pose, the length of the ellipse's shortest semi-axis."""
     return float(np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)[-1])
+
+
+# --- the damped least squares filter ------------------------------------------------------
+def dls_gain(sigma: ArrayLike, lam: float) -> FloatArray:
+    """DLS's gain along a singular direction: σ/(σ² + λ²), where J⁺ has 1/σ.
+
+    ΔΦ = Σᵢ σᵢ/(σᵢ² + λ²) (uᵢ · Δe) vᵢ: the filter peaks at σ = λ, at 1/(2λ) (since
+    σ² + λ² ≥ 2σλ), follows 1/σ for σ ≫ λ and falls to 0 with σ.
+
+    Parameters
+    ----------
+    sigma : array_like
+        Singular values σ ≥ 0.
+    lam : float
+        λ > 0.
+
+    Returns
+    -------
+    ndarray, the shape of ``sigma``
+
+    Examples
+    --------
+    >>> dls_gain([0.0, 0.1, 1.0], 0.1)  # 0 at σ = 0, the cap 1/(2λ) = 5 at σ = λ
+    array([0.        , 5.        , 0.99009901])
+    """
+    sigma = np.asarray(sigma, dtype=float)
+    gain: FloatArray = sigma / (sigma * sigma + lam * lam)
+    return gain
 
 
 # --- basins of convergence ----------------------------------------------------------------

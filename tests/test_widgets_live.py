@@ -33,7 +33,8 @@ def ipympl_backend():
 
 
 DEMOS = ["fk_demo", "jacobian_demo", "jacobian3d_demo", "ik_demo", "ik_methods_demo",
-         "follow_demo", "secant_demo", "descent_demo", "velocity_demo"]
+         "follow_demo", "secant_demo", "descent_demo", "velocity_demo", "dls_demo",
+         "ccd_demo", "basins_demo"]
 
 
 def with_ipympl_canvas(demo):
@@ -56,17 +57,25 @@ def rgba(canvas):
 
 def first_slider(demo):
     return next((k, c) for k, c in demo.controls.items()
-                if isinstance(c, ipywidgets.FloatSlider))
+                if isinstance(c, (ipywidgets.FloatSlider, ipywidgets.FloatLogSlider)))
+
+
+def small_move(control):
+    """A few steps of a float slider (of its exponent, for a log slider), inside its range."""
+    if isinstance(control, ipywidgets.FloatLogSlider):
+        return control.value * control.base ** (2 * control.step)
+    return control.value + 10 * control.step
 
 
 @pytest.mark.parametrize("name", DEMOS)
 def test_a_slider_move_is_blitted_and_shows_what_a_full_draw_shows(name, ipympl_backend):
     demo = getattr(widgets, name)()
     canvas, sent = with_ipympl_canvas(demo)
-    key, control = first_slider(demo)
-    move = {key: control.value + 10 * control.step}
     if "step" in demo.controls:  # a new solve may need a longer error axis: scrub instead
         move = {"step": demo.controls["step"].value - 1}
+    else:
+        key, control = first_slider(demo)
+        move = {key: small_move(control)}
     n_sent, draws = len(sent), demo.blitter.full_draws
     demo.set(**move)
     assert demo.blitter.blits == 1 and demo.blitter.full_draws == draws, (

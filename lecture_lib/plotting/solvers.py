@@ -1,4 +1,5 @@
-"""Comparing solvers: error histories and convergence curves, comparison bars, basins.
+"""Comparing solvers: error histories and convergence curves, comparison bars, basins,
+and the DLS filter.
 
 One drawer, :func:`draw_convergence`, draws every error-against-iteration figure: one
 history (the scalar descent's |g − f(xᵢ)|, an IK result's ``errors``) or several curves by
@@ -19,9 +20,10 @@ from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.typing import ColorType
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .. import analysis
+from .._validation import FloatArray
 from .common import PALETTE
 
 if TYPE_CHECKING:
@@ -258,15 +260,26 @@ def draw_basins(ax: Axes, result: IKBatchResult, shape: tuple[int, int],
     (2, 2)
     >>> plt.close(fig)
     """
-    labels = analysis.basin_labels(result.status, result.phi, elbow=elbow).reshape(shape)
     cmap = ListedColormap([c for _, c in BASIN_CLASSES])
-    image = ax.imshow(labels, origin="lower", extent=extent, cmap=cmap, vmin=-0.5,
-                      vmax=len(BASIN_CLASSES) - 0.5, interpolation="nearest", aspect="auto")
+    image = ax.imshow(np.zeros(shape, dtype=int), origin="lower", extent=extent, cmap=cmap,
+                      vmin=-0.5, vmax=len(BASIN_CLASSES) - 0.5, interpolation="nearest",
+                      aspect="auto")
+    artists: BasinArtists = {"image": image}
+    update_basins(artists, result, shape, elbow=elbow)
     ax.set_xlabel("start φ₁")
     ax.set_ylabel("start φ₂")
     if title is not None:
         ax.set_title(title, fontsize="medium")
-    return {"image": image}
+    return artists
+
+
+def update_basins(artists: BasinArtists, result: IKBatchResult, shape: tuple[int, int], *,
+                  elbow: int = 1) -> NDArray[np.int_]:
+    """Recolour the picture of :func:`draw_basins` for another batch of solves (e.g. another
+    method from the same grid), in place; returns the labels drawn, in ``shape``."""
+    labels = analysis.basin_labels(result.status, result.phi, elbow=elbow).reshape(shape)
+    artists["image"].set_data(labels)
+    return labels
 
 
 class BasinLegend(TypedDict):
@@ -296,3 +309,85 @@ def draw_basin_legend(ax: Axes, classes: list[int] | range | None = None) -> Bas
     ax.set_axis_off()
     legend = ax.legend(handles=patches, loc="center", fontsize="small", frameon=False)
     return {"legend": legend, "patches": patches}
+
+
+class DLSFilterArtists(TypedDict):
+    """What :func:`draw_dls_filter` made."""
+
+    filter: Line2D
+    inverse: Line2D
+    cap: Line2D
+    sigmas: Line2D
+
+
+def draw_dls_filter(ax: Axes, lam: float, sigmas: ArrayLike = (), *,
+                    sigma_range: tuple[float, float] = (1e-3, 10.0), n: int = 400,
+                    color: ColorType = PALETTE[0], legend: bool = True) -> DLSFilterArtists:
+    """DLS's gain σ/(σ² + λ²) against σ (log-log), J⁺'s 1/σ and the cap 1/(2λ).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    lam : float
+        λ > 0.
+    sigmas : array_like, shape (K,)
+        Singular values to mark on the filter's curve, e.g. J's at a pose (a σ = 0 has
+        no place on a log axis and is left out).
+    sigma_range : (float, float)
+        The σ axis.
+    n : int
+        Points of each curve.
+    color : color
+        The filter's and the marks' colour.
+    legend : bool
+
+    Returns
+    -------
+    dict
+        ``"filter"`` (the curve), ``"inverse"`` (1/σ, fixed), ``"cap"`` (the horizontal line
+        at 1/(2λ)), ``"sigmas"`` (markers at (σᵢ, gain)); move them with
+        :func:`update_dls_filter`.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> artists = draw_dls_filter(ax, 0.1, sigmas=[0.1, 2.0])
+    >>> np.round(artists["sigmas"].get_ydata(), 3).tolist(), list(artists["cap"].get_ydata())
+    ([5.0, 0.499], [5.0, 5.0])
+    >>> plt.close(fig)
+    """
+    s = np.geomspace(sigma_range[0], sigma_range[1], n)
+    (inverse,) = ax.plot(s, 1.0 / s, color="black", linestyle="--", linewidth=1.2,
+                         label="1/σ (pinv)")
+    (curve,) = ax.plot(s, np.ones_like(s), color=color, linewidth=2.2,
+                       label="σ/(σ² + λ²) (dls)")
+    cap = ax.axhline(1.0, color=color, linestyle=":", linewidth=1.2, label="cap 1/(2λ)")
+    (marks,) = ax.plot([], [], linestyle="none", marker="o", markersize=8, color=color,
+                       markeredgecolor="black", label="σᵢ of J", zorder=4)
+    artists: DLSFilterArtists = {"filter": curve, "inverse": inverse, "cap": cap,
+                                 "sigmas": marks}
+    update_dls_filter(artists, lam, sigmas)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(*sigma_range)
+    ax.set_xlabel("singular value σ")
+    ax.set_ylabel("gain: |ΔΦ| per unit of Δe")
+    ax.grid(True, which="major", alpha=0.3)
+    if legend:
+        ax.legend(fontsize=9, loc="upper right")
+    return artists
+
+
+def update_dls_filter(artists: DLSFilterArtists, lam: float, sigmas: ArrayLike = ()
+                      ) -> FloatArray:
+    """Redraw :func:`draw_dls_filter` for another λ and σᵢ, in place; returns the gains at
+    the σᵢ (σ/(σ² + λ²), including those of σ = 0, which are not drawn)."""
+    s = np.asarray(artists["filter"].get_xdata(), dtype=float)
+    artists["filter"].set_ydata(analysis.dls_gain(s, lam))
+    artists["cap"].set_ydata([0.5 / lam, 0.5 / lam])
+    sigmas = np.asarray(sigmas, dtype=float).ravel()
+    gains = analysis.dls_gain(sigmas, lam)
+    shown = sigmas > 1e-12 * sigmas.max(initial=0.0)  # a σ = 0 is off the log axis
+    artists["sigmas"].set_data(sigmas[shown], gains[shown])
+    return gains

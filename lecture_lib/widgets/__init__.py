@@ -15,12 +15,15 @@ Still figures (``new_figure``, ``picture``) live in :mod:`lecture_lib.plotting`.
 - :mod:`~lecture_lib.widgets.chains`: ``fk_demo``, ``jacobian_demo``, ``jacobian3d_demo``
   (built by :func:`~lecture_lib.widgets.chains.chain_demo`);
 - :mod:`~lecture_lib.widgets.solvers`: ``ik_demo``, ``ik_methods_demo``, ``follow_demo``;
+- :mod:`~lecture_lib.widgets.methods`: ``dls_demo`` (the λ filter), ``ccd_demo`` (turn by
+  turn), ``basins_demo`` (pick a start on the basins picture);
 - :mod:`~lecture_lib.widgets.poses`: ``pose_demo`` (position only vs the full pose);
 - :mod:`~lecture_lib.widgets.trees`: ``y_tree_demo`` (two end effectors), ``nullspace_demo``.
 """
 
-from .base import Demo, View, css_class, int_slider, slider, toggle
+from .base import Demo, View, css_class, int_slider, log_slider, slider, toggle
 from .chains import fk_demo, jacobian3d_demo, jacobian_demo, joint_sliders
+from .methods import basins_demo, ccd_demo, dls_demo
 from .poses import pose_demo
 from .scalar import descent_demo, secant_demo, velocity_demo
 from .solvers import follow_demo, goal_sliders, ik_demo, ik_methods_demo
@@ -29,8 +32,11 @@ from .trees import null_motion, nullspace_demo, y_tree_demo
 __all__ = [
     "Demo",
     "View",
+    "basins_demo",
+    "ccd_demo",
     "css_class",
     "descent_demo",
+    "dls_demo",
     "fk_demo",
     "follow_demo",
     "goal_sliders",
@@ -40,6 +46,7 @@ __all__ = [
     "jacobian3d_demo",
     "jacobian_demo",
     "joint_sliders",
+    "log_slider",
     "null_motion",
     "nullspace_demo",
     "pose_demo",

@@ -71,6 +71,38 @@ def slider(name: str, value: float, lo: float, hi: float, step: float = 0.01,
         layout=widgets.Layout(width="420px")), name)
 
 
+def log_slider(name: str, value: float, lo: float, hi: float, step: float = 0.05,
+               description: str | None = None, readout_format: str = ".3g") -> Any:
+    """A FloatLogSlider (e.g. the damping λ, over decades) with the CSS class ``ik-<name>``.
+
+    The slider moves the exponent: ``value = 10**x`` with x in [log₁₀ lo, log₁₀ hi] on a
+    grid of ``step`` (0.05: 20 steps a decade, so 0.01, 0.1 and 1 lie on it). As for
+    :func:`slider`, the range is rounded inward to the grid and the value to its nearest
+    point, so what Python computes is what the slider shows.
+
+    Returns
+    -------
+    ipywidgets.FloatLogSlider
+
+    Examples
+    --------
+    >>> s = log_slider("lam", 0.1, 1e-3, 1.0)
+    >>> s.value, s.min, s.max, s.step
+    (0.1, -3.0, 0.0, 0.05)
+    """
+    if not lo > 0:
+        raise ValueError(f"slider {name!r}: the range [{lo}, {hi}] must be positive")
+    _check_default(name, value, lo, hi)
+    lo_x = round(float(np.ceil(np.log10(lo) / step - 1e-9)) * step, 10) + 0.0
+    hi_x = round(float(np.floor(np.log10(hi) / step + 1e-9)) * step, 10) + 0.0
+    x = min(max(round(round(float(np.log10(value)) / step) * step, 10), lo_x), hi_x)
+    return _marked(widgets.FloatLogSlider(
+        value=float(10.0 ** x), base=10.0, min=lo_x, max=hi_x, step=step,
+        description=description if description is not None else name,
+        readout_format=readout_format, continuous_update=True,
+        layout=widgets.Layout(width="420px")), name)
+
+
 def int_slider(name: str, value: int, lo: int, hi: int, description: str | None = None) -> Any:
     """An IntSlider (e.g. the iteration ``step`` to show) with the CSS class ``ik-<name>``.
 
