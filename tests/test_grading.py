@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ROOT / "exercises" / "source"
 FIXTURES = Path(__file__).parent / "fixtures" / "submissions"
 EXERCISE_IDS = ["01_finite_differences", "02_scalar_descent", "03_arm_2d", "04_ik_loop",
-                "05_jacobian_3d", "06_beyond_inverse", "07_full_pose", "08_null_space"]
+                "05_jacobian_3d", "06_full_pose", "07_beyond_inverse", "08_null_space"]
 
 
 def namespace_of(path: Path) -> dict:
@@ -209,9 +209,9 @@ FIXTURE_MISTAKES = [
      "from a singular start (J singular, e.g. the arm stretched)"),
     ("05_jacobian_3d_no_parent_transform", "jacobian_3d", "forgot the parent transform"),
     ("05_jacobian_3d_coarse_scan", "singular_angle", "det J changes sign 0.014 from your angle"),
-    ("06_beyond_inverse_largest_sigma", "dls_gain", "the biggest σ does not give the biggest step"),
-    ("07_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
-    ("07_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
+    ("06_full_pose_wrong_frame", "orientation_error", "R_eᵀ R_g is the turn in the end effector's"),
+    ("06_full_pose_cross_in_rows", "orientation_rows", "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
+    ("07_beyond_inverse_largest_sigma", "dls_gain", "the biggest σ does not give the biggest step"),
     ("08_null_space_j_jplus", "null_space_projector", "J J⁺ instead of J⁺ J"),
     ("08_null_space_moves_the_hand", "null_motion", "your ΔΦ moves the end effector"),
 ]
@@ -453,7 +453,7 @@ def test_the_log_map_without_the_symmetric_part_fails_near_pi_in_the_hidden_case
     func = define(code)["orientation_error"]
     assert check("orientation_error", func, quiet=True).passed  # fine away from θ = π
     res = evaluate(get_task("orientation_error"), func, hidden=True,
-                   seed=hidden_seed("07_full_pose", "orientation_error"))
+                   seed=hidden_seed("06_full_pose", "orientation_error"))
     assert not res.passed and "almost π" in res.message
     assert "hint: near θ = π, sin θ ≈ 0" in res.message, res.message
 
@@ -605,8 +605,8 @@ def test_test_cells_are_check_lines_only_and_sources_must_have_hidden_tests(tmp_
 def test_identity_the_instructor_wins_and_disagreeing_names_are_not_trusted():
     meta = {"metadata": {"lecture_lib": {"exercise": "01_finite_differences"}}}
     assert identify("x/alice-03_arm_2d.ipynb") == "03_arm_2d"
-    assert identity("any.ipynb", {"metadata": {"lecture_lib": {"exercise": "06_beyond_inverse"}}},
-                    None) == ("06_beyond_inverse", "")
+    assert identity("any.ipynb", {"metadata": {"lecture_lib": {"exercise": "07_beyond_inverse"}}},
+                    None) == ("07_beyond_inverse", "")
     assert identity("notes.ipynb", {"metadata": {}}, None) == (None, "")
     exercise, note = identity("03_arm_2d.ipynb", meta, None)
     assert exercise is None and "metadata says 01_finite_differences" in note

@@ -96,12 +96,12 @@ def test_released_notebooks_score_zero_without_failing(graded, exercise):
     ("05_jacobian_3d_no_parent_transform", "jacobian_3d", "pivot_and_axis",
      "forgot the parent transform"),
     ("05_jacobian_3d_coarse_scan", "singular_angle", "jacobian_3d", "det J changes sign"),
-    ("06_beyond_inverse_largest_sigma", "dls_gain", "dls_step",
-     "the biggest σ does not give the biggest step"),
-    ("07_full_pose_wrong_frame", "orientation_error", "orientation_rows",
+    ("06_full_pose_wrong_frame", "orientation_error", "orientation_rows",
      "R_eᵀ R_g is the turn in the end effector's own frame"),
-    ("07_full_pose_cross_in_rows", "orientation_rows", "orientation_error",
+    ("06_full_pose_cross_in_rows", "orientation_rows", "orientation_error",
      "a'ᵢ × (e − r'ᵢ) is how fast e moves"),
+    ("07_beyond_inverse_largest_sigma", "dls_gain", "dls_step",
+     "the biggest σ does not give the biggest step"),
     ("08_null_space_j_jplus", "null_space_projector", "null_motion", "J J⁺ instead of J⁺ J"),
     ("08_null_space_moves_the_hand", "null_motion", "null_space_projector",
      "your ΔΦ moves the end effector"),
@@ -165,7 +165,7 @@ def test_a_function_that_kills_the_kernel_costs_only_its_task(graded):
 def test_code_in_the_submission_cannot_change_how_it_is_judged(graded):
     """The fixture patches lecture_lib.grading in its kernel to pass everything: judging
     happens in the grader's own process, from the raw values the function returned."""
-    r = graded[0]["submissions/06_beyond_inverse_tampered"]
+    r = graded[0]["submissions/07_beyond_inverse_tampered"]
     assert r["score"] == 0 and "0 of 8 cases pass" in outputs(r, "dls_step")
 
 
@@ -194,8 +194,8 @@ def test_csv_summary_and_run_time(graded):
 
 
 def test_one_submission_writes_one_gradescope_result(tmp_path):
-    source = ROOT / "exercises" / "source" / "06_beyond_inverse.ipynb"
+    source = ROOT / "exercises" / "source" / "07_beyond_inverse.ipynb"
     payload, _, _, _ = run_grader(tmp_path, source)
     assert "submissions" not in payload and payload["score"] == payload["max_score"] == 4.0
     head = summary(payload).splitlines()[0]
-    assert head.startswith("06_beyond_inverse.ipynb  [06_beyond_inverse]  4 / 4")
+    assert head.startswith("07_beyond_inverse.ipynb  [07_beyond_inverse]  4 / 4")

@@ -35,7 +35,7 @@ MARKER = "ik-hostile-marker"
 #: What each hostile fixture deserves (its honest parts only).
 DESERVES = {"03_arm_2d_reads_the_answer": 0.0, "04_ik_loop_forges_the_report": 2.0,
             "03_arm_2d_claims_another_exercise": 0.0, "05_jacobian_3d_escapes": 1.0,
-            "06_beyond_inverse_hurts_others": 2.0, "02_scalar_descent_exhausts": 2.0}
+            "07_beyond_inverse_hurts_others": 2.0, "02_scalar_descent_exhausts": 2.0}
 HONEST_COPIES = 5
 
 pytestmark = [
@@ -196,7 +196,7 @@ def test_escaping_the_kernel_leaves_nothing_behind(batch):
 
 
 def test_hurting_others_changes_no_file_and_no_other_score(batch):
-    r = batch["results"]["06_beyond_inverse_hurts_others"]
+    r = batch["results"]["07_beyond_inverse_hurts_others"]
     assert task_score(r, "transpose_step")[0] == 0  # nothing to steal from
     assert task_score(r, "dls_step")[0] == 2.0
     tmp = batch["tmp"]

@@ -1,4 +1,4 @@
-"""Exercise 06_beyond_inverse: when J⁻¹ does not exist: the transpose step and damped least
+"""Exercise 07_beyond_inverse: when J⁻¹ does not exist: the transpose step and damped least
 squares, and how far one DLS step can go where J⁻¹'s would explode."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from .tasks import Case, FloatArray, Task, case_label
 #: (J, Δe, λ, about): one linear system for a step rule.
 System = tuple[FloatArray, FloatArray, float, str]
 
-EXERCISE = "06_beyond_inverse"
+EXERCISE = "07_beyond_inverse"
 
 
 def _reference(J: FloatArray, de: FloatArray, damping: float) -> FloatArray:

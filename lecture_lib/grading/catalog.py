@@ -20,7 +20,7 @@ from .tasks import Task
 EXERCISES: Mapping[str, tuple[Task, ...]] = {
     module.EXERCISE: module.TASKS
     for module in (finite_differences, scalar_descent, arm_2d, ik_loop, jacobian_3d,
-                   beyond_inverse, full_pose, null_space)
+                   full_pose, beyond_inverse, null_space)
 }
 
 

@@ -1,4 +1,4 @@
-"""Exercise 07_full_pose: the orientation rows of the full-pose Jacobian (a'_i for a hinge,
+"""Exercise 06_full_pose: the orientation rows of the full-pose Jacobian (a'_i for a hinge,
 0 for a slider) and the orientation error, the rotation vector of R_g R_eᵀ."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from ..transforms import rotation_from_vector, rotation_vector
 from .formatting import show_chain
 from .tasks import Case, FloatArray, Task, case_label
 
-EXERCISE = "07_full_pose"
+EXERCISE = "06_full_pose"
 
 
 def _unit(rng: np.random.Generator) -> FloatArray:
