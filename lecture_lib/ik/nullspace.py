@@ -5,11 +5,13 @@ The motions that do not move e at all, J ΔΦ = 0, are the null space of J, and
 I − J⁺J projects any joint motion z onto them. Adding the projected z to the step
 
 .. math:: \\Delta\\Phi = J^+ \\Delta\\mathbf{e} + (I - J^+ J)\\, \\mathbf{z}, \\qquad
-          \\mathbf{z} = -k \\nabla H(\\Phi)
+          \\mathbf{z} = -k \\nabla H(\\Phi), \\quad
+          |\\mathbf{z}| \\le \\|\\Delta\\mathbf{e}\\| / L
 
 reaches for g as before and, with the joints left over, descends a secondary objective
-H(Φ) (k is the ``gain``). With damped least squares, J_λ⁺ = Jᵀ(J Jᵀ + λ² I)⁻¹ takes J⁺'s
-place in both terms.
+H(Φ) (k is the ``gain``; the cap is explained below: above it, a larger k changes
+nothing). With damped least squares, J_λ⁺ = Jᵀ(J Jᵀ + λ² I)⁻¹ takes J⁺'s place in both
+terms.
 
 The projected motion leaves e alone only to first order: a joint motion of size |z| moves e
 by about L|z|² (L the chain's length), so a z of fixed size would hold e that far from g for

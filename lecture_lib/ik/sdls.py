@@ -2,9 +2,12 @@
 
 DLS damps every singular direction of J with the same λ, which must be tuned by hand. SDLS
 writes the pseudo-inverse step as a sum over the singular directions of
-J = Σ σᵢ uᵢ vᵢᵀ and clamps each term by how far its joint motion would move the end
-effectors compared with how far they are asked to move, so a direction with a small σᵢ (near
-a singularity) takes a small step, and a well-conditioned one takes its full step.
+J = Σ σᵢ uᵢ vᵢᵀ and scales each term down until no joint changes by more than its own γᵢ,
+which shrinks the more that direction's joint motion would move the end effectors compared
+with how far they are asked to move: a direction with a small σᵢ (near a singularity) takes
+a small step; any term that asks for more than its γᵢ is scaled down, even far from a
+singularity, and so is the sum, to γ_max. γ_max (:data:`SDLS_MAX_ANGLE`) is the one
+parameter.
 """
 
 from __future__ import annotations

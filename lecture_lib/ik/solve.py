@@ -158,8 +158,9 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
         Seeds the restart poses, together with the goal and ``phi0``.
     secondary : {None, "center"} or callable, optional
         A second task for the joints the goal leaves free ("pinv" and "dls" only):
-        ΔΦ = J⁺Δe + (I − J⁺J) z with z = −``gain`` ∇H(Φ) (for "dls", J_λ⁺ in both
-        places; see :mod:`lecture_lib.ik.nullspace`). ``"center"``: H = Σᵢ ((φᵢ − midᵢ) /
+        ΔΦ = J⁺Δe + (I − J⁺J) z with z = −``gain`` ∇H(Φ), shortened to at most ‖Δe‖/L
+        (L the chain's length; for "dls", J_λ⁺ in both places; see
+        :mod:`lecture_lib.ik.nullspace`). ``"center"``: H = Σᵢ ((φᵢ − midᵢ) /
         rangeᵢ)² keeps the joints near the middle of their limits; a callable takes Φ (M,)
         and returns ∇H(Φ) (M,). It acts while the loop runs: it stops, as always, once
         ``error <= tol``.
