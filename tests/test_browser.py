@@ -217,7 +217,10 @@ def time_demo(page, demo, label: str) -> dict:
     """Keydown to changed readout and canvas, timed in the page; printed and loosely bound."""
     handle = demo.locator(".widget-slider [role='slider']").first
     handle.scroll_into_view_if_needed()
-    r = measure_key_latency(page, demo, handle, LATENCY_PRESSES)
+    # towards the far end: a slider left at its max (a scrubber, say) moves back
+    now, lo, hi = (float(handle.get_attribute(f"aria-value{a}")) for a in ("now", "min", "max"))
+    key = "ArrowLeft" if hi - now < now - lo else "ArrowRight"
+    r = measure_key_latency(page, demo, handle, LATENCY_PRESSES, key=key)
     assert len(r["canvas"]) >= LATENCY_PRESSES - 1, (
         f"{label}: the timing machinery saw {len(r['canvas'])} of {LATENCY_PRESSES} "
         f"updates ({r})")
