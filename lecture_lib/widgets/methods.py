@@ -503,8 +503,8 @@ def basins_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
     }
 
     fig, (ax_b, ax_a) = plotting.new_figure(  # a fixed layout: blitting keeps its background
-        1, 2, figsize=(10.0, 5.0), live=True,
-        gridspec_kw={"wspace": 0.2, "left": 0.07, "right": 0.98, "bottom": 0.2, "top": 0.94})
+        1, 2, figsize=(10.0, 4.5), live=True,
+        gridspec_kw={"wspace": 0.15, "left": 0.06, "right": 0.98, "bottom": 0.21, "top": 0.94})
     extent = (-np.pi - h / 2, np.pi + h / 2, -np.pi - h / 2, np.pi + h / 2)  # pixel centres
     picture = plotting.draw_basins(ax_b, solve_grid(method), (n, n), extent, title=method)
     labels[method], shown[:] = np.asarray(picture["image"].get_array()), [method]
