@@ -53,3 +53,11 @@ def test_prose_and_cells_fit(path):
     long = [i for i, c in enumerate(cells(path)) if c["cell_type"] == "code"
             and len("".join(c["source"]).splitlines()) > MAX_CODE_LINES]
     assert not long, f"code cells {long} are longer than {MAX_CODE_LINES} lines"
+
+
+@pytest.mark.parametrize("path", ALL, ids=lambda p: p.stem)
+def test_every_relative_link_points_at_a_file(path):
+    targets = re.findall(r"\]\(([^)\s]+)\)", prose(path))
+    local = [t.split("#")[0] for t in targets if not re.match(r"[a-z]+:", t) and t[0] != "#"]
+    missing = [t for t in local if not (path.parent / t).exists()]
+    assert not missing, f"links to files that do not exist: {missing}"
