@@ -37,8 +37,8 @@ METHOD_COLORS = {"inverse": PALETTE[5], "transpose": PALETTE[1], "pinv": PALETTE
 #: The classes of a basins picture: (name, color), indexed by
 #: :func:`~lecture_lib.analysis.basin_labels`.
 BASIN_CLASSES = tuple(zip(analysis.BASIN_NAMES,
-                          (PALETTE[5], PALETTE[1], PALETTE[7], PALETTE[3], PALETTE[8],
-                           PALETTE[4]),
+                          (PALETTE[5], PALETTE[1], PALETTE[7], PALETTE[9], PALETTE[8],
+                           PALETTE[4]),  # singular in wine: a thin line must stand out on orange
                           strict=True))
 
 
