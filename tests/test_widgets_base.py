@@ -37,7 +37,7 @@ def make_demo():
         return f"a = {a:.2f}", {"a": a}
 
     return widgets.Demo(fig, {"line": line}, {"a": widgets.slider("a", 0.5, 0.0, 1.0)},
-                        update, title="test")
+                        update, title="test", description="A line whose end the slider a raises.")
 
 
 def test_demo_follows_its_controls_and_shows_a_still_image():
@@ -48,9 +48,13 @@ def test_demo_follows_its_controls_and_shows_a_still_image():
     assert list(demo.artists["line"].get_ydata()) == [0, 0.8]
     bundle, metadata = demo._repr_mimebundle_()
     assert bundle["text/plain"] == "<test: a>"
-    # the still that stands for the demo says its state in words
-    assert metadata == {"image/png": {"alt": "Interactive demo, test. a = 0.80"}}
-    assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
+    # the still that stands for the demo says what it shows, then its state, in words
+    assert metadata == {"image/png": {"alt": "Interactive demo: test. A line whose end the "
+                                             "slider a raises. Now: a = 0.80"}}
+    png = base64.b64decode(bundle["image/png"])
+    assert png.startswith(b"\x89PNG")
+    width = int.from_bytes(png[16:20], "big")  # the still is saved at DEMO_STILL_DPI
+    assert width == round(demo.fig.get_figwidth() * widgets.base.DEMO_STILL_DPI)
     assert "application/vnd.jupyter.widget-view+json" in bundle
     assert "ik-readout" in demo.readout._dom_classes
     with pytest.raises(KeyError, match="b"):
@@ -71,7 +75,7 @@ def test_an_update_that_moves_a_control_is_not_reentered():
         depth[0] -= 1
         return f"{a} {b}", {"a": a, "b": b}
 
-    demo = widgets.Demo(fig, {}, controls, update)
+    demo = widgets.Demo(fig, {}, controls, update, description="Nothing drawn.")
     assert calls == [(0.5, 0.5)]
     calls.clear()
     demo.set(a=0.83)
@@ -91,7 +95,8 @@ def test_set_moves_several_controls_in_one_update():
         return "", {}
 
     demo = widgets.Demo(fig, {}, {"a": widgets.slider("a", 0.5, 0.0, 1.0),
-                                  "b": widgets.slider("b", 0.5, 0.0, 1.0)}, update)
+                                  "b": widgets.slider("b", 0.5, 0.0, 1.0)}, update,
+                        description="Nothing drawn.")
     demo.set(a=0.1, b=0.9)
     assert calls == [(0.5, 0.5), (0.1, 0.9)]
 
@@ -101,3 +106,56 @@ def test_toggle_checks_its_default():
     assert t.value == "pinv" and "ik-method" in t._dom_classes
     with pytest.raises(ValueError, match="method"):
         widgets.toggle("method", ["dls", "pinv"], "ccd")
+
+
+def readout_demo(html):
+    fig, _ = plotting.new_figure()
+    return widgets.Demo(fig, {}, {"a": widgets.slider("a", 0.5, 0.0, 1.0)},
+                        lambda a: (html, {}), title="a readout",
+                        description="Numbers only.")
+
+
+def test_the_alt_text_reads_subscripts_superscripts_and_tables():
+    html = ("step 8 of 8: x<sub>8</sub> = -1.77, f(x<sub>8</sub>) = 0.00, "
+            "|g − f| = 9.4e-11, σ<sup>2</sup> + λ<sup>2</sup>"
+            "<br>status: <b>converged</b> after 8 &amp; more"
+            "<table><tr><th>method</th><th>iterations</th></tr>"
+            "<tr><td style='color:#0072b2'><b>dls</b></td><td>4</td></tr>"
+            "<tr><td>pinv</td><td>5</td></tr></table>"
+            "<pre>J = [+1.000, +0.000]\n    [+0.000, +1.000]</pre>"
+            "Δx = 1.000 &nbsp; error = 0.1"
+            "<br><b aria-hidden='true' style='color:#e69f00'>■</b> elbow down")
+    alt = readout_demo(html).alt_text()
+    assert alt == ("Interactive demo: a readout. Numbers only. Now: step 8 of 8: x_8 = -1.77, "
+                   "f(x_8) = 0.00, |g − f| = 9.4e-11, σ^2 + λ^2; status: converged after 8 "
+                   "& more. method, iterations. dls, 4. pinv, 5. "
+                   "J = [+1.000, +0.000]; [+0.000, +1.000]. Δx = 1.000, error = 0.1; "
+                   "elbow down")
+    assert "<" not in alt and "  " not in alt
+
+
+@pytest.mark.parametrize("html, text", [
+    ("a = 1", "a = 1"),
+    ("<br>a = 1<br><br>", "a = 1"),  # no separator at either end, two are one
+    ("status:<br>done", "status: done"),  # after a colon, no second mark
+    ("<code>a</code><code>b</code>", "ab"),
+    ("x<sub>10</sub><sup>2</sup>", "x_10^2"),
+])
+def test_readout_text(html, text):
+    assert widgets.base.readout_text(html) == text
+
+
+@pytest.mark.parametrize("field, value", [("description", ""), ("description", "  "),
+                                          ("description", "a <b>bold</b> claim"),
+                                          ("title", "")])
+def test_a_demo_says_what_it_shows_in_words(field, value):
+    fig, _ = plotting.new_figure()
+    kwargs = {"title": "t", "description": "Words.", field: value}
+    with pytest.raises(ValueError, match=field):
+        widgets.Demo(fig, {}, {}, lambda: ("", {}), **kwargs)
+
+
+def test_a_demo_needs_a_description():
+    fig, _ = plotting.new_figure()
+    with pytest.raises(TypeError, match="description"):
+        widgets.Demo(fig, {}, {}, lambda: ("", {}), title="t")

@@ -5,6 +5,7 @@ import re
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from matplotlib.colors import to_hex
 
 import lecture_lib as ll
 from lecture_lib import widgets
@@ -75,7 +76,9 @@ def test_fk_demo_default_is_planar_and_png():
     bundle, metadata = demo._repr_mimebundle_()
     assert bundle["text/plain"] == "<forward kinematics: phi1, phi2, phi3>"
     alt = metadata["image/png"]["alt"]
-    assert alt.startswith("Interactive demo, forward kinematics. ") and "<" not in alt
+    assert alt.startswith("Interactive demo: forward kinematics. A 3-link planar arm")
+    assert "<" not in alt
+    assert "Now: Φ = [+0.400, +0.400, +0.400] → e = f(Φ) = [" in alt
 
 
 @pytest.mark.parametrize("lengths", [[1.0, 1.0], [1.0, 0.8, 0.6]])
@@ -197,7 +200,9 @@ def test_jacobian3d_demo(rng):
             np.testing.assert_allclose(points[1] - points[0], 0.5 * column, atol=1e-12)
             axis_line = line_points(demo.artists["axes"]["arrows"][i])
             a_world = ll.transform_direction(W[i], chain.joints[i].axis)  # a' = W_parent a
-            np.testing.assert_allclose(axis_line[0], pivots[i], atol=1e-12)
+            # the axis is drawn centred on its pivot: the base's shows beside the first link
+            np.testing.assert_allclose(0.5 * (axis_line[0] + axis_line[1]), pivots[i],
+                                       atol=1e-12)
             np.testing.assert_allclose(axis_line[1] - axis_line[0], 0.4 * a_world, atol=1e-12)
         np.testing.assert_allclose(readout_vector(demo, "e"), e, atol=5e-4)
 
@@ -206,3 +211,22 @@ def test_jacobian3d_demo_default():
     demo = widgets.jacobian3d_demo()
     assert demo.fig.axes[0].name == "3d"
     assert len(demo.artists["columns"]["arrows"]) == 4
+
+
+def test_jacobian3d_demo_tells_the_joints_apart_and_shows_the_base_axis():
+    demo = widgets.jacobian3d_demo()
+    axes, columns = demo.artists["axes"]["arrows"], demo.artists["columns"]["arrows"]
+    colors = [to_hex(line.get_color()) for line in axes]
+    assert colors == [to_hex(line.get_color()) for line in columns]  # paired by colour
+    assert len(set(colors)) == 4 and set(colors) <= {c.lower() for c in ll.plotting.PALETTE}
+    chain = demo.artists["chain"]
+    assert to_hex(chain["links"].get_color()) not in colors  # none is the links' blue
+    assert to_hex(chain["tip"].get_color()) not in colors    # nor the tip's vermillion
+    # joint 1's axis lies along the first link (z, from the base up 0.5): it is drawn over
+    # the link, thinner than it, and reaches below the base, where no link hides it
+    base_axis = line_points(axes[0])[:2]
+    assert axes[0].get_zorder() > chain["links"].get_zorder()
+    assert axes[0].get_linewidth() < chain["links"].get_linewidth()
+    assert base_axis[0, 2] < 0.0 < base_axis[1, 2]
+    legend = demo.fig.axes[0].get_legend()
+    assert min(text.get_fontsize() for text in legend.get_texts()) >= 10

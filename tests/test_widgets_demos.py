@@ -348,7 +348,7 @@ def test_demo_is_exported_renders_and_adds_no_artists(name):
         else:
             demo.set(**{key: control.max})
     assert [list(ax.get_children()) for ax in demo.fig.axes] == before
-    assert demo.alt_text().startswith("Interactive demo, ")
+    assert demo.alt_text().startswith(f"Interactive demo: {demo.title}. ")
     for ax in demo.fig.axes:  # every plot says what its axes are
         assert ax.get_xlabel() and ax.get_ylabel()
     plt.close(demo.fig)

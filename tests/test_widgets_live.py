@@ -10,6 +10,7 @@ import io
 
 import ipywidgets
 import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from PIL import Image
@@ -35,6 +36,29 @@ def ipympl_backend():
 DEMOS = ["fk_demo", "jacobian_demo", "jacobian3d_demo", "ik_demo", "ik_methods_demo",
          "follow_demo", "secant_demo", "descent_demo", "velocity_demo", "dls_demo",
          "ccd_demo", "basins_demo"]
+#: Every demo the package exports: the live ones above, and the still-canvas 3-D ones.
+ALL_DEMOS = sorted(name for name in widgets.__all__ if name.endswith("_demo"))
+
+
+def test_every_demo_is_listed():
+    assert set(DEMOS) < set(ALL_DEMOS)
+    assert set(ALL_DEMOS) - set(DEMOS) == {"pose_demo", "y_tree_demo", "nullspace_demo"}
+
+
+@pytest.mark.parametrize("name", ALL_DEMOS)
+def test_every_demo_says_what_its_still_shows(name):
+    """The alt text of the still a notebook keeps: words for the title, a description of
+    what is drawn, then the readout as clean text (no tags, no doubled spaces)."""
+    demo = getattr(widgets, name)()
+    assert "_" not in demo.title and demo.title != name  # words, not a function's name
+    assert len(demo.description.split()) >= 12 and demo.description.endswith(".")
+    alt = demo.alt_text()
+    assert alt.startswith(f"Interactive demo: {demo.title}. {demo.description} Now: ")
+    now = alt.split(" Now: ", 1)[1]
+    assert len(now) > 10, alt
+    assert "<" not in alt and "  " not in alt, alt
+    assert "&" not in alt and "\xa0" not in alt and "\n" not in alt, alt
+    plt.close(demo.fig)
 
 
 def with_ipympl_canvas(demo):

@@ -10,11 +10,11 @@ with the new values, never inside itself.
 
 from __future__ import annotations
 
-import html
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from html.parser import HTMLParser
 from typing import Any, TypeVar
 
 import ipywidgets as widgets  # type: ignore[import-untyped]
@@ -23,13 +23,43 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 from ..chain import Chain
-from ..plotting import image_bundle, live_figure, png_bytes
+from ..plotting import PALETTE, image_bundle, live_figure, png_bytes
 from .live import Blitter, GoalDrag, artists_in, blit_default, play_control, save_gif
 
 AnyChain = TypeVar("AnyChain", bound=Chain)
 
 #: What a demo's ``update(**values)`` returns: the readout's HTML and the state.
 View = tuple[str, dict[str, Any]]
+
+#: The resolution of a demo's still, the PNG the notebook keeps for readers without a
+#: kernel: at 110 dpi a point is 1.5 px, so a legend's 9-point text is 14 px high and its
+#: x-small 6 points 9 px (at 72 dpi: 9 and 6 px, too small for a projector). Static
+#: pictures have 150 dpi (:data:`~lecture_lib.plotting.STILL_DPI`); a demo's still stays
+#: smaller, as every demo adds one to its notebook. The live canvas keeps the figure's own
+#: dpi: its redraws are what a slider move waits for.
+DEMO_STILL_DPI = 110
+
+
+#: The names of the course's colours (:data:`~lecture_lib.plotting.PALETTE`, C0, C1, ...),
+#: for the descriptions of the demos.
+COLOR_NAMES = ("blue", "orange", "green", "vermillion", "purple", "sky blue", "yellow",
+               "black", "grey", "wine")
+
+
+def color_name(color: str) -> str:
+    """The name of a palette colour, by its hex code or as ``"C3"``: ``"vermillion"``.
+
+    Examples
+    --------
+    >>> color_name("#D55E00"), color_name("C0")
+    ('vermillion', 'blue')
+    """
+    if re.fullmatch(r"C\d", color):
+        return COLOR_NAMES[int(color[1:])]
+    codes = [c.lower() for c in PALETTE]
+    if color.lower() not in codes:
+        raise ValueError(f"{color!r} is not a colour of the course palette")
+    return COLOR_NAMES[codes.index(color.lower())]
 
 
 def css_class(name: str) -> str:
@@ -169,6 +199,121 @@ def iteration_axis_end(iterations: int, current: float | None = None, step: int 
     return float(max(step, -(-int(iterations) // step) * step)) + 0.5
 
 
+class _PlainText(HTMLParser):
+    """The words of a readout's HTML, for :func:`readout_text`."""
+
+    #: Elements that stand on their own line: a text before and after them ends there.
+    BLOCKS = frozenset({"div", "p", "pre", "table", "ul", "ol", "li", "h1", "h2", "h3", "h4"})
+    #: Separators, weakest first: two that meet keep the stronger.
+    SEPARATORS = (", ", "; ", ". ")
+    #: Elements without an end tag.
+    VOID = frozenset({"br", "hr", "img", "wbr"})
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.parts: list[str | int] = []  # text, or the index of a separator
+        self.pre = 0      # inside <pre>: a line break separates rows
+        self.hidden = 0   # inside an element with aria-hidden="true"
+        self.cells: list[int] = []  # cells so far in each open table row
+        self.rows: list[int] = []   # rows so far in each open table
+
+    def separate(self, strength: int) -> None:
+        self.parts.append(strength)
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if self.hidden or ("aria-hidden", "true") in attrs:
+            self.hidden += tag not in self.VOID  # a void element has nothing inside
+            return
+        if tag == "sub":
+            self.parts.append("_")
+        elif tag == "sup":
+            self.parts.append("^")
+        elif tag == "br":
+            self.separate(1)
+        elif tag == "tr" and self.rows:
+            if self.rows[-1]:
+                self.separate(2)
+            self.rows[-1] += 1
+            self.cells.append(0)
+        elif tag in ("td", "th") and self.cells:
+            if self.cells[-1]:
+                self.separate(0)
+            self.cells[-1] += 1
+        elif tag in self.BLOCKS:
+            self.separate(2)
+            self.pre += tag == "pre"
+            if tag == "table":
+                self.rows.append(0)
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag in self.VOID:  # <br/>: handle_starttag has seen it
+            return
+        if self.hidden:
+            self.hidden -= 1
+            return
+        if tag == "tr" and self.cells:
+            self.cells.pop()
+        elif tag in self.BLOCKS:
+            self.separate(2)
+            self.pre -= tag == "pre" and self.pre > 0
+            if tag == "table" and self.rows:
+                self.rows.pop()
+
+    def handle_data(self, data: str) -> None:
+        if self.hidden:
+            return
+        if self.pre:  # a matrix printed one row a line
+            data = re.sub(r"\s*\n\s*", "\x00", data.strip("\n"))
+        # a gap made with &nbsp; spaces out quantities on one line: a comma in words
+        data = re.sub(r"\s*\xa0[\s\xa0]*", "\x01", data)
+        for k, piece in enumerate(re.split(r"([\x00\x01])", data)):
+            if k % 2:
+                self.separate(1 if piece == "\x00" else 0)
+            else:
+                self.parts.append(piece)
+
+    def text(self) -> str:
+        """The words, each run of separators as the strongest of them (none at the ends,
+        only a space after a text that ends in punctuation already)."""
+        raw = "".join(part if isinstance(part, str) else f"\x00{part}\x00"
+                      for part in self.parts)
+
+        def join(match: re.Match[str]) -> str:
+            if match.start() == 0 or match.end() == len(raw):
+                return ""
+            strength = max(int(k) for k in re.findall(r"\x00(\d)\x00", match.group()))
+            before = raw[match.start() - 1]
+            return " " if before in ".;:," else self.SEPARATORS[strength]
+
+        raw = re.sub(r"\s*(?:\x00\d\x00\s*)+", join, raw)
+        return " ".join(raw.split())
+
+
+def readout_text(markup: str) -> str:
+    """A readout's HTML as plain words, for a screen reader: the alt text of a demo's still.
+
+    Tags go, their meaning stays: ``x<sub>k</sub>`` is ``x_k`` and ``x<sup>2</sup>``
+    ``x^2``; table cells are separated by ", " and rows by ". "; a ``<br>``, a line of a
+    ``<pre>`` block (a matrix row) and a gap of ``&nbsp;`` spaces by "; ", "; " and ", ";
+    a block (``<pre>``, ``<table>``, ``<p>``, ...) ends a sentence. An element marked
+    ``aria-hidden="true"`` (a colour swatch) is left out; entities are decoded.
+
+    Examples
+    --------
+    >>> readout_text("x<sub>8</sub> = 1.5, f(x<sub>8</sub>) = 2<br>status: <b>done</b>")
+    'x_8 = 1.5, f(x_8) = 2; status: done'
+    >>> readout_text("g = (1, 2)<table><tr><th>method</th><th>steps</th></tr>"
+    ...              "<tr><td>dls</td><td>4</td></tr></table>")
+    'g = (1, 2). method, steps. dls, 4'
+    >>> readout_text("<code>e = [1, 2]</code><pre>J = [1, 0]\\n    [0, 1]</pre>")
+    'e = [1, 2]. J = [1, 0]; [0, 1]'
+    """
+    parser = _PlainText()
+    parser.feed(markup)
+    parser.close()
+    return parser.text()
+
+
 # --- input checks shared by the chain demos -----------------------------------------------
 def check_chain(chain: AnyChain, e_size: int) -> AnyChain:
     """``chain`` if its e has ``e_size`` components (2: a planar arm, 3: spatial)."""
@@ -215,6 +360,12 @@ class Demo:
         values, returns the readout's HTML and what it computed (e.g. ``phi``, ``e``,
         ``J``). Wired to every control; never re-entered.
     title : str
+        What the demo is, in words (``"forward kinematics"``): the still's alt text and its
+        ``text/plain`` start with it.
+    description : str
+        One sentence or two, keyword only: what the figure draws (its panels, what each
+        line, marker and colour is) and what the controls move. The still's alt text is
+        the title, this, then the readout (:meth:`alt_text`).
     blit : bool, optional
         Redraw only the artists over a cached background (:class:`~lecture_lib.widgets.
         live.Blitter`). Default: True, unless the environment sets ``LECTURE_LIB_BLIT=0``.
@@ -240,6 +391,7 @@ class Demo:
     update: Callable[..., View]
     title: str = "demo"
     blit: bool | None = None
+    description: str = field(kw_only=True)
     readout: Any = field(init=False, repr=False)
     state: dict[str, Any] = field(init=False, default_factory=dict)
     plays: dict[str, Any] = field(init=False, default_factory=dict, repr=False)
@@ -249,6 +401,11 @@ class Demo:
     _moved: bool = field(init=False, default=False, repr=False)
 
     def __post_init__(self) -> None:
+        for name in ("title", "description"):
+            text = getattr(self, name)
+            if not isinstance(text, str) or not text.strip() or "<" in text:
+                raise ValueError(f"a demo's {name} must be words (plain text, not empty), "
+                                 f"got {text!r}")
         self.fig = live_figure(self.fig)  # a still figure becomes live under ipympl
         if self.blit is None:
             self.blit = blit_default()
@@ -337,15 +494,28 @@ class Demo:
                 for name, c in self.controls.items()]
         return widgets.VBox([widgets.VBox(rows), figure, self.readout])
 
-    def png(self, dpi: int = 72) -> bytes:
-        """The figure as it is now, as PNG bytes."""
+    def png(self, dpi: int = DEMO_STILL_DPI) -> bytes:
+        """The figure as it is now, as PNG bytes (by default at :data:`DEMO_STILL_DPI`)."""
         return png_bytes(self.fig, dpi)
 
     def alt_text(self) -> str:
-        """The demo's state in words, for the still image that stands for it when the
-        notebook is read without a kernel: its title, then its readout as plain text."""
-        text = html.unescape(re.sub(r"<[^>]+>", " ", self.readout.value))
-        return f"Interactive demo, {self.title}. " + " ".join(text.split())
+        """The still image in words, for a reader of the notebook without a kernel: the
+        title, what the figure shows (the description), then the readout as plain text
+        (:func:`readout_text`).
+
+        Examples
+        --------
+        >>> from lecture_lib import plotting
+        >>> fig, ax = plotting.new_figure()
+        >>> demo = Demo(fig, {}, {"a": slider("a", 0.5, 0.0, 1.0)},
+        ...             lambda a: (f"x<sub>1</sub> = {a:.2f}", {}), title="a test",
+        ...             description="A line whose slope the slider a sets.")
+        >>> demo.alt_text()
+        'Interactive demo: a test. A line whose slope the slider a sets. Now: x_1 = 0.50'
+        """
+        text = (f"Interactive demo: {self.title.strip()}. {self.description.strip()} "
+                f"Now: {readout_text(self.readout.value)}")
+        return " ".join(text.split())
 
     def _repr_mimebundle_(self, include: object = None, exclude: object = None
                           ) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -16,7 +16,17 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import analysis, plotting
 from ..chain import Chain, Hinge, planar_arm
-from .base import Demo, View, check_chain, matrix_html, pose, slider, vector_text
+from .base import (
+    COLOR_NAMES,
+    Demo,
+    View,
+    check_chain,
+    color_name,
+    matrix_html,
+    pose,
+    slider,
+    vector_text,
+)
 
 Pose = NDArray[np.float64]
 
@@ -51,11 +61,12 @@ def chain_figure(chain: Chain, figsize: tuple[float, float]) -> tuple[Figure, Ax
     return fig, ax
 
 
-def chain_demo(chain: Chain, phi: Pose, *, title: str, figsize: tuple[float, float],
-               draw: Callable[[Axes, Pose], dict[str, Any]],
+def chain_demo(chain: Chain, phi: Pose, *, title: str, description: str,
+               figsize: tuple[float, float], draw: Callable[[Axes, Pose], dict[str, Any]],
                update: Callable[[Pose], View]) -> Demo:
     """A demo with one slider per joint: ``draw(ax, phi)`` makes the artists once,
-    ``update(phi)`` moves them to the sliders' pose and returns (readout, state)."""
+    ``update(phi)`` moves them to the sliders' pose and returns (readout, state);
+    ``description`` says what is drawn (:class:`~lecture_lib.widgets.base.Demo`)."""
     fig, ax = chain_figure(chain, figsize)
     ax.set_title(title)
     artists = draw(ax, phi)
@@ -63,7 +74,23 @@ def chain_demo(chain: Chain, phi: Pose, *, title: str, figsize: tuple[float, flo
     def on_values(**values: float) -> View:
         return update(np.array([values[f"phi{i + 1}"] for i in range(chain.dof)]))
 
-    return Demo(fig, artists, joint_sliders(chain, phi), on_values, title=title)
+    return Demo(fig, artists, joint_sliders(chain, phi), on_values, title=title,
+                description=description)
+
+
+def _what_chain(chain: Chain, capital: bool = False) -> str:
+    """``"a 3-link planar arm"`` or ``"a 4-joint chain in 3-D"``, for a description."""
+    what = (f"a {chain.dof}-link planar arm" if chain.e_size == 2
+            else f"a {chain.dof}-joint chain in 3-D")
+    return "A" + what[1:] if capital else what
+
+
+def _sliders(chain: Chain, capital: bool = False) -> str:
+    """``"the sliders φ1 to φ3 turn the joints"``, for a description."""
+    what = ("the slider φ1 turns the joint" if chain.dof == 1
+            else "the sliders φ1 and φ2 turn the joints" if chain.dof == 2
+            else f"the sliders φ1 to φ{chain.dof} turn the joints")
+    return "T" + what[1:] if capital else what
 
 
 def fk_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
@@ -111,13 +138,17 @@ def fk_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
         return (f"<code>Φ = {vector_text(phi)}  →  e = f(Φ) = {vector_text(e)}</code>",
                 {"phi": phi, "e": e})
 
-    return chain_demo(arm, pose(arm, phi), title=title, draw=draw, update=update,
-                      figsize=(5.0, 4.5) if spatial else (5.0, 4.0))
+    shadow = ", its shadow grey on the floor" if spatial else ""
+    description = (f"{_what_chain(arm, capital=True)}: the links blue, the joints white "
+                   f"circles, the base a black square and the end effector e a vermillion "
+                   f"dot{shadow}. {_sliders(arm, capital=True)}.")
+    return chain_demo(arm, pose(arm, phi), title=title, description=description, draw=draw,
+                      update=update, figsize=(5.0, 4.5) if spatial else (5.0, 4.0))
 
 
 def jacobian_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                   scale: float = 0.5, singular_tol: float = 0.05,
-                  title: str = "columns of J (× 0.5) and its ellipse") -> Demo:
+                  title: str | None = None) -> Demo:
     """A planar arm's Jacobian: its columns ∂e/∂φᵢ as arrows at e, and its ellipse.
 
     Sliders ``phi1`` … ``phiM`` move the arm. The arrows are the columns of
@@ -137,7 +168,8 @@ def jacobian_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
         Drawing scale of the arrows and the ellipse.
     singular_tol : float
         Warn when |det J| (or the smallest singular value) is below this.
-    title : str
+    title : str, optional
+        Default: "columns of J (× 0.5) and its ellipse", with the scale.
 
     Returns
     -------
@@ -172,10 +204,19 @@ def jacobian_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
             state["singular"] = sigma_min < singular_tol
         flag = ("<b style='color:#c00'>near a singular pose: J is (almost) not invertible</b>"
                 if state["singular"] else "J is invertible")
-        return (f"<code>e = {vector_text(e)}   {measure}</code> — {flag}"
+        return (f"<code>e = {vector_text(e)}, {measure}</code> — {flag}"
                 + matrix_html("J", J), state)
 
-    return chain_demo(arm, pose(arm, phi, default=(0.5, 1.6)), title=title, draw=draw,
+    names = ", ".join(f"{COLOR_NAMES[(i + 1) % len(COLOR_NAMES)]} for joint {i + 1}"
+                      for i in range(arm.dof))  # draw_jacobian_columns' C1, C2, ...
+    description = (f"{_what_chain(arm, capital=True)} in blue; at its end effector e, one "
+                   f"labelled arrow per column ∂e/∂φ_i of J (× {scale:g}; {names}) and, "
+                   f"dashed purple, the manipulability ellipse: where unit joint speeds can "
+                   f"move e, flat at a singular pose. "
+                   f"{_sliders(arm, capital=True)}.")
+    return chain_demo(arm, pose(arm, phi, default=(0.5, 1.6)),
+                      title=f"columns of J (× {scale:g}) and its ellipse"
+                      if title is None else title, description=description, draw=draw,
                       update=update, figsize=(5.0, 4.2))
 
 
@@ -187,15 +228,31 @@ def _four_hinge_arm() -> Chain:
                   Hinge(offset=(0.8, 0, 0), axis=(0, 0, 1))], tip=(0.5, 0, 0))
 
 
+#: The colours of the 3-D Jacobian demo's joints, joint 1 first, from the course palette
+#: (:data:`~lecture_lib.plotting.PALETTE`: orange, green, black, purple, ...): neighbours
+#: differ in hue and in lightness, and none is the chain's blue or the tip's vermillion.
+#: (The arrows keep solid lines: a dash pattern breaks up the heads of such short arrows.)
+JOINT_COLORS = tuple(plotting.PALETTE[k] for k in (1, 2, 7, 4, 5, 9, 6))
+
+
+def _joint_colors(dof: int) -> list[tuple[str, str]]:
+    """(colour, name) of joints 1 … dof (from the top again past the seventh)."""
+    return [(c, color_name(c)) for c in (JOINT_COLORS[i % len(JOINT_COLORS)]
+                                         for i in range(dof))]
+
+
 def jacobian3d_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
-                    axis_length: float = 0.5, scale: float = 0.5,
+                    axis_length: float = 0.8, scale: float = 0.5,
                     title: str = "the Jacobian in 3-D") -> Demo:
     """A spatial chain's geometric Jacobian: world axes at the pivots, columns at e.
 
-    Sliders ``phi1`` … ``phiM`` move the chain. At each pivot r'ᵢ an arrow shows the world
-    axis a'ᵢ = W_parent · aᵢ (length ``axis_length``); at the end effector e, arrows show
-    the columns ∂e/∂φᵢ = a'ᵢ × (e − r'ᵢ) of ``chain.jacobian(phi)`` (times ``scale``),
-    in its joint's color (the legend pairs them). The readout prints e and J.
+    Sliders ``phi1`` … ``phiM`` move the chain. Through each pivot r'ᵢ an arrow shows the
+    world axis a'ᵢ = W_parent · aᵢ (length ``axis_length``, centred on the pivot, so that
+    the base's axis, which often runs along the first link, shows below the base too; the
+    axes are drawn thinner than the links, on top of them); at the end effector e, arrows
+    show the columns ∂e/∂φᵢ = a'ᵢ × (e − r'ᵢ) of ``chain.jacobian(phi)`` (times
+    ``scale``), in its joint's colour (:data:`JOINT_COLORS`; the legend pairs them). The
+    readout prints e and J.
 
     Parameters
     ----------
@@ -211,34 +268,46 @@ def jacobian3d_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
     -------
     Demo
         ``artists``: ``"chain"``, ``"shadow"``, ``"axes"`` and ``"columns"`` (draw_vectors
-        dicts, one arrow per joint); ``state``: ``phi``, ``e``, ``J``, ``pivots``, ``axes``.
+        dicts, one arrow per joint; an axis arrow runs from r'ᵢ − ½ ``axis_length`` a'ᵢ to
+        r'ᵢ + ½ ``axis_length`` a'ᵢ); ``state``: ``phi``, ``e``, ``J``, ``pivots``,
+        ``axes``.
     """
     arm = check_chain(_four_hinge_arm() if chain is None else chain, 3)
-    colors = [f"C{i + 1}" for i in range(arm.dof)]
+    joints = _joint_colors(arm.dof)
+    colors = [color for color, _ in joints]
     artists: dict[str, Any] = {}
 
     def draw(ax: Axes, phi: Pose) -> dict[str, Any]:
-        artists["chain"] = plotting.draw_chain(ax, arm, phi)
+        # thicker links than draw_chain's 3 pt: an axis drawn along a link shows inside it
+        artists["chain"] = plotting.draw_chain(ax, arm, phi, linewidth=4.5)
         artists["shadow"] = plotting.draw_shadow(ax, arm, phi)
         zeros = np.zeros((arm.dof, 3))
         artists["axes"] = plotting.draw_vectors(ax, zeros, zeros, colors=colors)
         artists["columns"] = plotting.draw_jacobian_columns(ax, arm, phi, scale=scale,
                                                             colors=colors, labels=False)
         for i, line in enumerate(artists["axes"]["arrows"]):
+            line.set_linewidth(2.0)  # over the links (zorder 4 against 3), inside them
             line.set_label(rf"$a'_{i + 1}$ at $r'_{i + 1}$,  "
                            rf"$\partial e/\partial\phi_{i + 1}$ at e")
-        ax.legend(loc="upper left", fontsize=8, frameon=False)
+        ax.legend(loc="upper left", fontsize=10, frameon=False)
         return artists
 
     def update(phi: Pose) -> View:
         points = plotting.update_chain(artists["chain"], arm, phi)
         plotting.update_shadow(artists["shadow"], arm, phi)
         axes = arm.joint_axes(phi)
-        plotting.update_vectors(artists["axes"], points[:-1], axis_length * axes)
+        plotting.update_vectors(artists["axes"], points[:-1] - 0.5 * axis_length * axes,
+                                axis_length * axes)
         J = plotting.update_jacobian_columns(artists["columns"], arm, phi, scale=scale)
         e = points[-1]
         return (f"<code>e = {vector_text(e)}</code>" + matrix_html("J", J),
                 {"phi": phi, "e": e, "J": J, "pivots": points[:-1], "axes": axes})
 
+    names = ", ".join(f"{name} for joint {i + 1}" for i, (_, name) in enumerate(joints))
+    description = (f"{_what_chain(arm, capital=True)}, its links blue and its shadow grey "
+                   f"on the floor. An arrow centred on each pivot r'_i shows the joint's "
+                   f"world axis a'_i, and an arrow of the same colour at the end effector e "
+                   f"the column ∂e/∂φ_i of J (× {scale:g}): {names}. "
+                   f"{_sliders(arm, capital=True)}.")
     return chain_demo(arm, pose(arm, phi, default=(0.6, -0.5, 0.9, 0.8)), title=title,
-                      draw=draw, update=update, figsize=(6.0, 5.0))
+                      description=description, draw=draw, update=update, figsize=(6.0, 5.0))

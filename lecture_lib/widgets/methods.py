@@ -11,6 +11,7 @@ turn by turn, and the basins of convergence with a start to pick.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -24,7 +25,18 @@ from ..chain import Chain, planar_arm
 from ..ik import METHODS, IKBatchResult, ccd_sweep, clamp_step, solve_ik, solve_ik_batch
 from ..ik.settings import settings
 from ..plotting.solvers import draw_dls_filter, update_basins, update_dls_filter
-from .base import Demo, View, check_chain, int_slider, log_slider, pose, slider, toggle, vector_text
+from .base import (
+    Demo,
+    View,
+    check_chain,
+    color_name,
+    int_slider,
+    log_slider,
+    pose,
+    slider,
+    toggle,
+    vector_text,
+)
 
 #: The range of :func:`dls_demo`'s λ slider.
 LAMBDA_RANGE = (1e-3, 1.0)
@@ -212,7 +224,15 @@ def dls_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
             lines.append("<code>no step: the start is on the goal</code>")
         return "<br>".join(lines), state
 
-    return Demo(fig, artists, controls, update, title=title)
+    description = ("Left, on log axes: the gain σ/(σ² + λ²) that damped least squares gives a "
+                   "direction of singular value σ (blue), pinv's 1/σ (dashed black) and the "
+                   "cap 1/(2λ) (dotted blue); J's singular values at the start (blue rings) "
+                   "and before the largest step (orange diamonds, a dotted orange line up to "
+                   "1/σ shows what the damping cut). Right: the DLS path of the 2-link arm: "
+                   "the start Φ₀ grey, a faint arm per iteration, the pose before the largest "
+                   "step orange, the last pose blue, the tip's path vermillion and the goal "
+                   "a green star. The λ slider moves the damping on a log scale.")
+    return Demo(fig, artists, controls, update, title=title, description=description)
 
 
 # --- cyclic coordinate descent, one joint at a time ------------------------------------------
@@ -405,7 +425,14 @@ def ccd_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
                 f"(wrapped to (−π, π]), e = {vector_text(e)}, |g − e| = {errors[t]:.3f}"
                 "</code>", state)
 
-    return Demo(fig, artists, controls, update, title=title)
+    description = ("Left: the arm after one CCD turn in blue and before it in grey; the "
+                   "joint that turned is ringed orange, with its lever lines d_e to the old "
+                   "tip (dashed vermillion) and d_g to the goal (dashed green) and the angle "
+                   "it turned as an orange arc; the tip after each turn so far as vermillion "
+                   "dots, the goal a green star. Right: the error |g − e| after every turn, "
+                   "the sweeps parted by dotted lines, this turn a vermillion dot. The turn "
+                   "slider (with Play) steps through the single joint turns.")
+    return Demo(fig, artists, controls, update, title=title, description=description)
 
 
 # --- basins of convergence, with a start to pick -----------------------------------------------
@@ -573,14 +600,24 @@ def basins_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
         name = analysis.BASIN_NAMES[label]
         hex_color = to_hex(plotting.BASIN_CLASSES[label][1])
         text = (f"<code>{method} from the start Φ₀ = {vector_text(start)}: {r.status} after "
-                f"{r.iterations} iterations</code><br><code>the end: <b style='color:"
-                f"{hex_color}'>■</b> {name}; final Φ = {vector_text(wrap_angles(r.phi))} "
-                f"(wrapped)</code><br><code>path: the joints travel Σ‖ΔΦ‖ = {travel:.2f} rad, "
-                f"the tip {tip_length:.2f}</code>")
+                f"{r.iterations} iterations</code><br><code>the end: <b aria-hidden='true' "
+                f"style='color:{hex_color}'>■</b> {name}; final Φ = "
+                f"{vector_text(wrap_angles(r.phi))} (wrapped)</code><br><code>path: the joints "
+                f"travel Σ‖ΔΦ‖ = {travel:.2f} rad, the tip {tip_length:.2f}</code>")
         return text, {"start": start, "method": method, "result": r, "label": label,
                       "pixel_label": int(pixels[row, col]), "travel": travel,
                       "tip_length": tip_length, "pixel": (row, col)}
 
-    demo = Demo(fig, artists, controls, update, title=title)
+    classes = ", ".join(  # "converged, elbow up (sin φ₂ < 0)" is "converged elbow up"
+        f"{color_name(to_hex(color))} for {re.sub(r' [(].*', '', name).replace(',', '')}"
+        for name, color in plotting.BASIN_CLASSES)
+    description = ("Left: the basins picture, every start (φ₁, φ₂) of a grid over [−π, π]² "
+                   f"coloured by how the method ends from it ({classes}); a white crosshair "
+                   "and dot mark the start, a white line the joints' path, ending in a "
+                   "cross. Right: the 2-link arm's start dark grey, a faint arm per "
+                   "iteration, the last pose in the method's colour, the tip's path black "
+                   "and the goal a vermillion star. The sliders φ₁, φ₂, or a click or drag "
+                   "on the picture, pick the start; buttons pick the method.")
+    demo = Demo(fig, artists, controls, update, title=title, description=description)
     demo.enable_goal_drag(ax_b, x="phi1", y="phi2")
     return demo

@@ -46,6 +46,7 @@ def pose_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
         two hands' frames), ``"goals"`` (the goal frame on each side); ``state``:
         ``goal`` (4x4), ``position``, ``pose`` (the two IKResults).
     """
+    robot = "the UR5" if chain is None else f"a {chain.dof}-joint arm"
     arm = check_chain(ur5() if chain is None else chain, 3)
     start = pose(arm, phi, default=(0.3, -1.2, 1.5, -1.6, -1.5, 0.0))
     T0 = arm.end_frame(start)
@@ -94,4 +95,10 @@ def pose_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                          f"angle to turn = {turn:.3f} rad, phi = {vector_text(r.phi, 2)}</code>")
         return "<br>".join(lines), {"goal": goal, **results}
 
-    return Demo(fig, artists, controls, update, title=title)
+    description = (f"Two 3-D views of {robot} (links blue) reaching for one goal frame: left, "
+                   f"solved for the position only (e has 3 DOFs), right, for the full pose "
+                   f"(6 DOFs). In each, the hand's frame is drawn in colour (x vermillion "
+                   f"solid, y green dashed, z blue dotted; x_e, y_e, z_e) and the goal frame "
+                   f"thin and grey (x_g, y_g, z_g). The sliders g_x, g_y, g_z place the "
+                   f"goal; roll, pitch and yaw turn it.")
+    return Demo(fig, artists, controls, update, title=title, description=description)

@@ -29,7 +29,8 @@ def _twice(x: float) -> float:
 
 def secant_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = None,
                 x: float = 1.0, dx: float = 1.0, x_range: tuple[float, float] = (-1.0, 1.5),
-                dx_range: tuple[float, float] = (0.01, 1.5), exact_label: str = "2x") -> Demo:
+                dx_range: tuple[float, float] = (0.01, 1.5), exact_label: str = "2x",
+                title: str = "the secant turning into the tangent") -> Demo:
     """The secant through (x, f(x)) and (x + Δx, f(x + Δx)) turning into the tangent as Δx → 0.
 
     Parameters
@@ -42,6 +43,7 @@ def secant_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = N
         Slider ranges (Δx > 0).
     exact_label : str
         How the readout names the exact derivative (``df/dx = <label>``).
+    title : str
 
     Returns
     -------
@@ -50,8 +52,9 @@ def secant_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = N
         ``secant_line`` (the secant extended), ``rise_run``, ``tangent``;
         ``state`` holds ``quotient`` = Δf/Δx, ``exact`` = df/dx and ``error``.
     """
+    curve = "f(x)"
     if f is None:
-        f, dfdx = _square, _twice
+        f, dfdx, curve = _square, _twice, "f(x) = x²"
     func: ScalarFunction = f
     if dfdx is None:
         exact_label = "numerical"
@@ -88,7 +91,11 @@ def secant_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = N
                 f"df/dx = {exact_label} = {exact:.4f} &nbsp; error = {error:.4f}",
                 {"x": x, "dx": dx, "quotient": quotient, "exact": exact, "error": error})
 
-    return Demo(fig, artists, controls, update, title="secant_demo")
+    description = (f"The curve {curve} in blue; the secant in vermillion through the dots "
+                   f"at x and x + Δx (extended thin), with the run Δx and the rise Δf dotted "
+                   f"grey; the tangent at x, slope df/dx, dashed green. The sliders move x "
+                   f"and Δx: as Δx shrinks, the secant turns into the tangent.")
+    return Demo(fig, artists, controls, update, title=title, description=description)
 
 
 def _cubic(x: float) -> float:
@@ -104,7 +111,7 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
                  x_range: tuple[float, float] = (-2.5, 2.5),
                  goal_range: tuple[float, float] = (-4.0, 6.0),
                  y_range: tuple[float, float] = (-8.0, 10.0), max_iter: int = 50,
-                 tol: float = 1e-10) -> Demo:
+                 tol: float = 1e-10, title: str = "the descent toward f(x) = g") -> Demo:
     """The lecture's descent toward f(x) = g, step by step, with its error per iteration.
 
     Parameters
@@ -122,6 +129,7 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
         Passed to :func:`~lecture_lib.gradient_descent`; ``step`` runs from 0 to the
         iterations of the current descent (at most ``max_iter``; at its right end it follows
         the last iteration), and its Play button (``demo.plays["step"]``) animates them.
+    title : str
 
     Returns
     -------
@@ -130,8 +138,9 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
         ``curve``, ``goal``, ``points``, ``tangents``, ``drops``, ``current`` (left) and
         ``errors``, ``error_now`` (right); ``state`` holds ``result`` and ``k``.
     """
+    curve = "f(x)"
     if f is None:
-        f, dfdx = _cubic, _cubic_slope
+        f, dfdx, curve = _cubic, _cubic_slope, "f(x) = x³ − 2x + 2"
     func: ScalarFunction = f
 
     def descend(x0: float, goal: float, beta: float) -> Any:
@@ -178,7 +187,13 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
                 f"x = {r.x:.6f}",
                 {"result": r, "k": k, "x": float(r.xs[k]), "error": float(errors[k])})
 
-    return Demo(fig, artists, controls, update, title="descent_demo")
+    description = (f"Left: the curve {curve} in blue, the goal line f = g in black, and the "
+                   f"descent's first k steps in vermillion: the points (x_i, f(x_i)), each "
+                   f"step's tangent (dashed) to the next x and the drop (dotted) onto the "
+                   f"curve, x_k circled. Right: the error |g − f(x_i)| per iteration in "
+                   f"vermillion, log scale, iteration k circled. Sliders set the start x₀, "
+                   f"the goal g and β; the step slider (with Play) shows the first k steps.")
+    return Demo(fig, artists, controls, update, title=title, description=description)
 
 
 def _figure_eight(t: ArrayLike) -> FloatArray:
@@ -198,7 +213,8 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
                   v: Callable[[float], ArrayLike] | None = None,
                   a: Callable[[float], ArrayLike] | None = None, t: float = 1.0,
                   t_range: tuple[float, float] = (0.0, 4 * np.pi),
-                  limits: tuple[float, float] = (-2.0, 2.0)) -> Demo:
+                  limits: tuple[float, float] = (-2.0, 2.0),
+                  title: str = "velocity and acceleration along a path") -> Demo:
     """A point moving along a planar path r(t), with its velocity and acceleration arrows.
 
     The arrows are numerical derivatives of r (central differences per component, see
@@ -218,6 +234,7 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
         Range of the ``t`` slider, also the sampled part of the path.
     limits : tuple of float
         Axis limits in x and y (arrows are drawn in data units, at full length).
+    title : str
 
     Returns
     -------
@@ -226,8 +243,10 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
         latter two as :func:`~lecture_lib.plotting.draw_vectors` made them); ``state`` holds
         ``t``, ``r``, ``v``, ``a`` (numerical) and ``v_exact``, ``a_exact``.
     """
+    curve = "the path r(t)"
     if r is None:
         r, v, a = _figure_eight, _figure_eight_v, _figure_eight_a
+        curve = "the figure-eight path r(t) = [cos(t/2), sin t]"
     path: Callable[[FloatArray], ArrayLike] = r
 
     def position(t: float) -> FloatArray:
@@ -263,4 +282,8 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
             text += f"<br>numerical − exact: |Δv| = {dv:.1e}, |Δa| = {da:.1e}"
         return text, state
 
-    return Demo(fig, artists, controls, update, title="velocity_demo")
+    description = (f"In the x, y plane, {curve} in grey and the point r(t) on it (black "
+                   f"dot), with its velocity v = dr/dt as a blue arrow and its acceleration "
+                   f"a = dv/dt as a vermillion arrow, both drawn from the point. The slider "
+                   f"t moves the point along the path.")
+    return Demo(fig, artists, controls, update, title=title, description=description)

@@ -62,6 +62,11 @@ def _planar_methods(chain: Chain, methods: Sequence[str] | None) -> list[str]:
             if m != "inverse" or square]
 
 
+def _what_arm(chain: Chain) -> str:
+    """``"the 2-link arm"``, for a description."""
+    return f"the {chain.dof}-link arm"
+
+
 def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.1,
             beta: float = 0.5, method: str = "inverse", phi0: ArrayLike | None = None,
             tol: float = 1e-6, max_iter: int = 60,
@@ -172,14 +177,22 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
                 f"|g − e| = {r.errors[k]:.2e}</code>",
                 {"result": r, "k": k, "phi": phi, "e": e, "path": path, "goal": goal})
 
-    demo = Demo(fig, artists, controls, update, title=title)
+    description = (f"Left: {_what_arm(arm)} at iteration k in blue, the start Φ₀ faint grey, "
+                   f"the end effector's path so far as vermillion dots, the goal g as a green "
+                   f"star and the edges of the workspace as dotted circles. Right: the error "
+                   f"|g − e| per iteration in blue on a log scale, iteration k a vermillion "
+                   f"dot, the tolerance a dotted grey line. Sliders move g and β, buttons "
+                   f"pick the method, the k slider (with Play) scrubs the iterations; a click "
+                   f"or drag on the left panel moves the goal.")
+    demo = Demo(fig, artists, controls, update, title=title, description=description)
     demo.enable_goal_drag(ax)
     return demo
 
 
 def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: float = 1.0,
                     methods: Sequence[str] | None = None, phi0: ArrayLike | None = None,
-                    tol: float = 1e-6, max_iter: int = 200) -> Demo:
+                    tol: float = 1e-6, max_iter: int = 200,
+                    title: str = "every method on one goal") -> Demo:
     """Every IK method on the same goal: their solutions drawn at once, with their errors.
 
     Sliders ``goal_x`` and ``goal_y`` (CSS classes ``ik-goal-x``, ``ik-goal-y``) move the goal
@@ -205,6 +218,7 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
         The common start pose. Default: 0.4 rad at every joint (a bent arm, not singular).
     tol, max_iter
         As for :func:`~lecture_lib.ik.solve_ik`.
+    title : str
 
     Returns
     -------
@@ -268,8 +282,14 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
                 {"goal": goal, "results": results,
                  "phi": {m: r.phi for m, r in results.items()}, "warm": warm})
 
+    description = (f"Left: {_what_arm(arm)}'s final pose for each method ({', '.join(names)}) "
+                   f"from the same start Φ₀ (grey), one colour per method (legend), widest "
+                   f"first so that equal poses show as nested stripes; the goal g a "
+                   f"vermillion star, the reach a dashed circle. Right: each method's error "
+                   f"|g − e| per iteration, log scale, in its colour. The goal sliders, or a "
+                   f"click or drag on the left panel, move g.")
     demo = Demo(fig, {"arms": arms, "curves": curves, "goal": goal_marker}, controls, update,
-                title="ik_methods_demo")
+                title=title, description=description)
     drag["demo"] = demo
     demo.enable_goal_drag(ax_arm)
     return demo
@@ -278,11 +298,13 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
 def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                 method: str = "dls", max_iter: int = 50,
                 title: str = "the arm follows the goal") -> Demo:
-    """Drag the goal in 3-D; the arm follows, solving IK from its last pose each time.
+    """Move the goal in 3-D with its sliders; the arm follows, solving IK from its last pose.
 
-    Each slider move runs ``solve_ik(chain, g, phi0=<the last solution>, method=method)``:
-    a warm start, so a small move of the goal takes a few iterations. The goal's trail and
-    the end effector are drawn with the arm.
+    Three sliders ``goal_x``, ``goal_y``, ``goal_z`` place g (the 3-D figure has no goal
+    to drag: a mouse drag on it turns the view). Each slider move runs
+    ``solve_ik(chain, g, phi0=<the last solution>, method=method)``: a warm start, so a
+    small move of the goal takes a few iterations. The goal's trail and the end effector
+    are drawn with the arm.
 
     Parameters
     ----------
@@ -311,7 +333,9 @@ def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
     """
     from ..robots import panda
 
+    robot = "A {}-joint arm"
     if chain is None:
+        robot = "The {}-joint Panda arm"
         chain = panda(limits=True)
         phi = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785] if phi is None else phi
     arm = check_chain(chain, 3)
@@ -343,4 +367,9 @@ def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
                 f"|g − e| = {r.error:.1e}; e = {vector_text(r.e)}</code>",
                 {"result": r, "phi": r.phi, "e": r.e, "goal": goal})
 
-    return Demo(fig, artists, controls, update, title=title)
+    description = (f"{robot.format(arm.dof)} in 3-D, its links blue; the goal g is a green "
+                   f"star (the end effector's vermillion dot hides under it once reached) "
+                   f"and the thin green line its trail of past goals. The sliders g_x, g_y, "
+                   f"g_z move the goal and the arm follows, each move solved with {method} "
+                   f"from the last pose.")
+    return Demo(fig, artists, controls, update, title=title, description=description)

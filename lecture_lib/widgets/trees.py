@@ -15,7 +15,7 @@ from ..ik import solve_ik
 from ..plotting.trees import TIP_STYLES, draw_tree, draw_tree_goals, update_tree, update_tree_goals
 from ..robots import y_tree
 from ..tree import Tree
-from .base import Demo, View, check_chain, pose, slider, vector_text
+from .base import Demo, View, check_chain, color_name, pose, slider, vector_text
 
 
 def y_tree_demo(tree: Tree | None = None, phi: ArrayLike | None = None,
@@ -43,6 +43,7 @@ def y_tree_demo(tree: Tree | None = None, phi: ArrayLike | None = None,
         ``artists``: ``"tree"`` (draw_tree dict), ``"goals"`` (two stars); ``state``:
         ``goals`` (2, 3), ``weights`` (2,), ``result`` (the IKResult), ``errors`` (2,).
     """
+    which = "Buss's Y tree" if tree is None else "a tree with two end effectors"
     tree = y_tree() if tree is None else tree
     if not isinstance(tree, Tree) or tree.tip_count != 2:
         raise ValueError(f"tree must be a Tree with two end effectors, got {tree!r}")
@@ -92,7 +93,15 @@ def y_tree_demo(tree: Tree | None = None, phi: ArrayLike | None = None,
         return "<br>".join(lines), {"goals": goals, "weights": weights, "result": r,
                                     "errors": errors}
 
-    return Demo(fig, artists, controls, update, title=title)
+    styles = {"-": "solid", "--": "dashed", "-.": "dash-dotted", ":": "dotted"}
+    first, second = (f"{styles[st['linestyle']]} {color_name(st['color'])}"
+                     for st in TIP_STYLES[:2])
+    description = (f"{which[0].upper()}{which[1:]} in 3-D, y up: the branch to e1 {first} and "
+                   f"the branch to e2 {second} (legend), the joints white circles, the base "
+                   f"a black square, each tip a dot and its goal a star of its colour. "
+                   f"Sliders move the goals g1 and g2 in x, y and z, and w1 weighs e1 "
+                   f"against e2 (w2 = 1).")
+    return Demo(fig, artists, controls, update, title=title, description=description)
 
 
 def null_motion(arm: PlanarArm, phi: ArrayLike, amount: float, direction: ArrayLike,
@@ -198,4 +207,9 @@ def nullspace_demo(arm: PlanarArm | None = None, phi: ArrayLike | None = None,
         return text, {"phis": phis, "phi": phi, "e": e, "e0": e0, "hand_error": error,
                       "null_residual": residual}
 
-    return Demo(fig, artists, controls, update, title=title)
+    description = (f"A redundant {arm.dof}-link planar arm in blue, its start pose faint "
+                   f"grey, the hand's point e₀ an orange star and the paths its inner joints "
+                   f"trace as dotted {color_name(TIP_STYLES[1]['color'])} lines. The slider s "
+                   f"moves the joints along the null space of J, either way from the start: "
+                   f"the elbow moves, the hand stays on e₀.")
+    return Demo(fig, artists, controls, update, title=title, description=description)
