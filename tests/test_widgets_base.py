@@ -49,8 +49,9 @@ def test_demo_follows_its_controls_and_shows_a_still_image():
     bundle, metadata = demo._repr_mimebundle_()
     assert bundle["text/plain"] == "<test: a>"
     # the still that stands for the demo says what it shows, then its state, in words
+    shown = round(demo.fig.get_figwidth() * widgets.base.DEMO_SHOWN_DPI)  # its slide's size
     assert metadata == {"image/png": {"alt": "Interactive demo: test. A line whose end the "
-                                             "slider a raises. Now: a = 0.80"}}
+                                             "slider a raises. Now: a = 0.80", "width": shown}}
     png = base64.b64decode(bundle["image/png"])
     assert png.startswith(b"\x89PNG")
     width = int.from_bytes(png[16:20], "big")  # the still is saved at DEMO_STILL_DPI

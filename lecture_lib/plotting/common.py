@@ -117,16 +117,17 @@ def png_bytes(fig: Figure, dpi: int = 72) -> bytes:
     return buf.getvalue()
 
 
-def image_bundle(png: bytes, text: str, alt: str | None
+def image_bundle(png: bytes, text: str, alt: str | None, width: int | None = None
                  ) -> tuple[dict[str, str], dict[str, Any]]:
     """A notebook output of a PNG: its data (``image/png``, ``text/plain``) and metadata.
 
     ``alt`` is the image's text alternative, for screen readers (JupyterLab writes it into
-    the ``<img>``'s ``alt``); None gives no metadata.
+    the ``<img>``'s ``alt``); ``width``, if given, the width it is shown at, in CSS pixels
+    (a PNG with more pixels than that stays sharp on a high-density screen).
     """
     data = {"image/png": base64.b64encode(png).decode("ascii"), "text/plain": text}
-    metadata = {"image/png": {"alt": alt}} if alt else {}
-    return data, metadata
+    shown = {k: v for k, v in (("alt", alt), ("width", width)) if v}
+    return data, ({"image/png": shown} if shown else {})
 
 
 class Picture:

@@ -33,11 +33,15 @@ View = tuple[str, dict[str, Any]]
 
 #: The resolution of a demo's still, the PNG the notebook keeps for readers without a
 #: kernel: at 110 dpi a point is 1.5 px, so a legend's 9-point text is 14 px high and its
-#: x-small 6 points 9 px (at 72 dpi: 9 and 6 px, too small for a projector). Static
-#: pictures have 150 dpi (:data:`~lecture_lib.plotting.STILL_DPI`); a demo's still stays
-#: smaller, as every demo adds one to its notebook. The live canvas keeps the figure's own
-#: dpi: its redraws are what a slider move waits for.
+#: x-small 6 points 9 px (at 72 dpi: 9 and 6 px). Static pictures have 150 dpi
+#: (:data:`~lecture_lib.plotting.STILL_DPI`); a demo's still stays smaller, as every demo
+#: adds one to its notebook. The live canvas keeps the figure's own dpi: its redraws are
+#: what a slider move waits for.
 DEMO_STILL_DPI = 110
+
+#: A demo's still is shown at this many CSS pixels per inch of its figure: the size its
+#: slide was laid out for (1280 x 720), sharper on a high-density screen or zoomed in.
+DEMO_SHOWN_DPI = 72
 
 
 #: The names of the course's colours (:data:`~lecture_lib.plotting.PALETTE`, C0, C1, ...),
@@ -520,6 +524,7 @@ class Demo:
     def _repr_mimebundle_(self, include: object = None, exclude: object = None
                           ) -> tuple[dict[str, Any], dict[str, Any]]:
         bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
+        width = round(self.fig.get_figwidth() * DEMO_SHOWN_DPI)
         image, metadata = image_bundle(self.png(), f"<{self.title}: {', '.join(self.controls)}>",
-                                       self.alt_text())
+                                       self.alt_text(), width=width)
         return {**bundle, **image}, metadata
