@@ -94,7 +94,7 @@ def test_draw_chain_options(ax2d):
     assert set(artists) == {"links", "joints"}
     assert artists["links"].get_label() == "start"
     assert artists["links"].get_alpha() == pytest.approx(0.4)
-    assert artists["links"].get_color() == "C5"
+    assert artists["links"].get_color() == "C5"  # a colour given is kept as given
     plotting.update_chain(artists, arm, [0.5, 0.5])  # works without base and tip
     np.testing.assert_allclose(line_points(artists["links"]), arm.joint_positions([0.5, 0.5]))
 

@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
+import lecture_lib as ll
 from lecture_lib import plotting
 
 
@@ -81,3 +82,14 @@ def test_points_make_room_for_themselves(ax):
     plotting.draw_points(ax, [[-3.0, 7.0], [2.0, -1.0]])
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     assert x0 <= -3.0 and x1 >= 2.0 and y0 <= -1.0 and y1 >= 7.0
+
+
+def test_the_library_draws_in_the_palette_whatever_the_colour_cycle():
+    # "C0" would be resolved against the rc's cycle when drawn: the library names its colours
+    with matplotlib.rc_context({"axes.prop_cycle": matplotlib.rcParamsDefault["axes.prop_cycle"]}):
+        fig, ax = plotting.new_figure()
+        arm = ll.planar_arm([1.0, 1.0])
+        chain = plotting.draw_chain(ax, arm, [0.3, 0.4])
+        fig.canvas.draw()
+        assert matplotlib.colors.to_hex(chain["links"].get_color()) == plotting.PALETTE[0].lower()
+        assert matplotlib.colors.to_hex(chain["tip"].get_color()) == plotting.PALETTE[3].lower()

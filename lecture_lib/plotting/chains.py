@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike
 from .. import analysis
 from ..chain import Chain
 from .common import (
+    PALETTE,
     FloatArray,
     as_points,
     as_xyz,
@@ -43,7 +44,7 @@ def _chain_points(ax: Axes, chain: Chain, phi: ArrayLike) -> FloatArray:
     return in_axes_dim(ax, chain.joint_positions(phi))
 
 
-def draw_chain(ax: Axes, chain: Chain, phi: ArrayLike, *, color: ColorType = "C0",
+def draw_chain(ax: Axes, chain: Chain, phi: ArrayLike, *, color: ColorType = PALETTE[0],
                linewidth: float = 3.0, markersize: float = 7.0, alpha: float = 1.0,
                label: str | None = None, base: bool = True, tip: bool = True,
                zorder: float = 3) -> dict[str, Line2D]:
@@ -104,7 +105,7 @@ def draw_chain(ax: Axes, chain: Chain, phi: ArrayLike, *, color: ColorType = "C0
                                    markersize=1.6 * markersize, color="black", alpha=alpha,
                                    zorder=zorder - 0.1)
     if tip:
-        artists["tip"] = new_line(ax, marker="o", color="C3", **marker, **common)
+        artists["tip"] = new_line(ax, marker="o", color=PALETTE[3], **marker, **common)
     include_in_view(ax, update_chain(artists, chain, phi))
     return artists
 
@@ -254,7 +255,7 @@ def _label_alignment(vector: FloatArray) -> str:
 
 def _colors(colors: ColorType | Sequence[ColorType] | None, K: int) -> list[ColorType]:
     if colors is None:
-        return [f"C{k + 1}" for k in range(K)]
+        return [PALETTE[(k + 1) % len(PALETTE)] for k in range(K)]
     if is_color_like(colors):  # one color for every arrow
         return [colors] * K  # type: ignore[list-item]
     return list(colors)  # type: ignore[arg-type]
@@ -425,7 +426,7 @@ def update_jacobian_columns(artists: VectorArtists, chain: Chain, phi: ArrayLike
 
 
 def draw_manipulability(ax: Axes, J: ArrayLike, center: ArrayLike, *, n: int = 121,
-                        color: ColorType = "C4", **options: Any) -> Line2D:
+                        color: ColorType = PALETTE[4], **options: Any) -> Line2D:
     """The manipulability ellipse {J u : |u| = 1} drawn at ``center`` (usually e).
 
     Parameters
@@ -458,7 +459,7 @@ def update_manipulability(line: Line2D, J: ArrayLike, center: ArrayLike) -> Floa
     return points
 
 
-def draw_goal_marker(ax: Axes, goal: ArrayLike, *, color: ColorType = "C2",
+def draw_goal_marker(ax: Axes, goal: ArrayLike, *, color: ColorType = PALETTE[2],
                      marker: str = "*", markersize: float = 16, **options: Any) -> Line2D:
     """The goal g as a star (2-D or 3-D), on top of the arm.
 

@@ -15,7 +15,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 from numpy.typing import ArrayLike
 
-from .common import FloatArray, draw_points, include_in_view
+from .common import PALETTE, FloatArray, draw_points, include_in_view
 
 if TYPE_CHECKING:
     from ..derivatives import ErrorStudy
@@ -68,7 +68,7 @@ def draw_function(ax: Axes, f: ScalarFunction, lo: float, hi: float, n: int = 40
     """
     xs = np.linspace(lo, hi, n)
     ys = np.array([float(f(x)) for x in xs])
-    options.setdefault("color", "C0")
+    options.setdefault("color", PALETTE[0])
     options.setdefault("label", "f(x)")
     (line,) = ax.plot(xs, ys, **options)
     return line
@@ -107,7 +107,7 @@ def draw_secant(ax: Axes, f: ScalarFunction, x: float, dx: float, **options: Any
     [[1.0, 1.0], [1.5, 2.25]]
     >>> plt.close(fig)
     """
-    line = _empty_line(ax, options, color="C3", marker="o", label="secant")
+    line = _empty_line(ax, options, color=PALETTE[3], marker="o", label="secant")
     update_secant(line, f, x, dx)
     return _shown(line)
 
@@ -138,7 +138,7 @@ def draw_secant_line(ax: Axes, f: ScalarFunction, x: float, dx: float,
     matplotlib.lines.Line2D
         Update it with :func:`update_secant_line`.
     """
-    line = _empty_line(ax, options, color="C3", linewidth=0.9, alpha=0.7)
+    line = _empty_line(ax, options, color=PALETTE[3], linewidth=0.9, alpha=0.7)
     update_secant_line(line, f, x, dx, half_width)
     return _shown(line)
 
@@ -197,7 +197,7 @@ def draw_tangent(ax: Axes, x: float, fx: float, slope: float, half_width: float 
     [[0.5, 0.0], [1.5, 2.0]]
     >>> plt.close(fig)
     """
-    line = _empty_line(ax, options, color="C2", linestyle="--", label="tangent")
+    line = _empty_line(ax, options, color=PALETTE[2], linestyle="--", label="tangent")
     update_tangent(line, x, fx, slope, half_width)
     return _shown(line)
 
@@ -273,7 +273,8 @@ def mark_steps(ax: Axes, steps: Mapping[str, float], **options: Any) -> list[Lin
     """
     lines = []
     for i, (name, h) in enumerate(steps.items()):
-        kw = {"color": f"C{i + 4}", "linestyle": "--", "linewidth": 1.0, **options}
+        kw = {"color": PALETTE[(i + 4) % len(PALETTE)], "linestyle": "--", "linewidth": 1.0,
+              **options}
         lines.append(ax.axvline(h, label=f"{name} = {h:.1e}", **kw))
     return lines
 
@@ -340,7 +341,7 @@ def update_descent_path(artists: DescentArtists, result: DescentResult,
 
 
 def draw_descent_path(ax: Axes, result: DescentResult, k: int | None = None,
-                      color: str = "C3") -> DescentArtists:
+                      color: str = PALETTE[3]) -> DescentArtists:
     """Draw the iterations of a :class:`~lecture_lib.DescentResult` on the curve of f.
 
     Step i follows the tangent at (x_i, f(x_i)) to x_{i+1} (with β = 1, to where the tangent

@@ -45,7 +45,7 @@ BASIN_CLASSES = tuple(zip(analysis.BASIN_NAMES,
 def _curve_color(name: str, i: int, colors: Mapping[str, ColorType] | None) -> ColorType:
     if colors is not None and name in colors:
         return colors[name]
-    return METHOD_COLORS.get(name, f"C{i % 10}")
+    return METHOD_COLORS.get(name, PALETTE[i % len(PALETTE)])
 
 
 def _named(errors: Mapping[str, ArrayLike] | ArrayLike, name: str) -> Mapping[str, ArrayLike]:

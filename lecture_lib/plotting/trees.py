@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import FloatArray
 from ..tree import Tree
-from .common import in_axes_dim, include_in_view, new_line, set_line
+from .common import PALETTE, in_axes_dim, include_in_view, new_line, set_line
 
 #: One colour and one line style per end effector (Okabe-Ito blue and vermilion, then
 #: more), so the two arms of the Y tree differ in greyscale too.
@@ -213,7 +213,7 @@ def draw_method_curves(ax: Axes, errors: Mapping[str, ArrayLike], *,
     lines = {}
     for i, (name, errs) in enumerate(errors.items()):
         y = np.maximum(np.asarray(errs, dtype=float), floor)
-        style = dict(styles.get(name, {"color": f"C{i % 10}"}))
+        style = dict(styles.get(name, {"color": PALETTE[i % len(PALETTE)]}))
         lines[name] = ax.plot(np.arange(len(y)), y, label=name, markersize=4, linewidth=2,
                               **style)[0]
     ax.set_yscale("log")

@@ -14,6 +14,7 @@ from .._validation import FloatArray
 from ..analysis import path_derivatives
 from ..derivatives import derivative
 from ..descent import gradient_descent
+from ..plotting import PALETTE
 from .base import Demo, View, int_slider, iteration_axis_end, slider
 
 ScalarFunction = Callable[[float], Any]
@@ -155,9 +156,9 @@ def descent_demo(f: ScalarFunction | None = None, dfdx: ScalarFunction | None = 
     ax.set(xlim=x_range, ylim=y_range, xlabel="x", ylabel="f(x)")
     ax.legend(loc="upper left", fontsize="small")
     artists["errors"] = plotting.draw_convergence(
-        ax_err, np.abs(goal - r0.fs), floor=1e-17, color="C3", linewidth=1.5, markersize=4,
+        ax_err, np.abs(goal - r0.fs), floor=1e-17, color=PALETTE[3], linewidth=1.5, markersize=4,
         xlabel="iteration i", ylabel="|g - f(x_i)|", legend=False, grid=False)["errors"]
-    artists["error_now"] = plotting.draw_points(ax_err, [0.0, 1.0], color="C3", markersize=10,
+    artists["error_now"] = plotting.draw_points(ax_err, [0.0, 1.0], color=PALETTE[3], markersize=10,
                                                 markerfacecolor="none", markeredgewidth=2)
     ax_err.set_ylim(1e-18, 1e3)
     ax_err.set_title("error per iteration", fontsize="medium")
@@ -257,8 +258,8 @@ def velocity_demo(r: Callable[[FloatArray], ArrayLike] | None = None,
         ax, [position(s) for s in np.linspace(*t_range, 400)], connect=True, color="0.6",
         label="r(t)")}
     artists["point"] = plotting.draw_points(ax, position(t), color="k", markersize=7)
-    for name, color, label in (("velocity", "C0", "v = dr/dt"),
-                               ("acceleration", "C3", "a = dv/dt")):
+    for name, color, label in (("velocity", PALETTE[0], "v = dr/dt"),
+                               ("acceleration", PALETTE[3], "a = dv/dt")):
         artists[name] = plotting.draw_vectors(ax, position(t), [0.0, 0.0], colors=color,
                                               label=label, width=0.006, zorder=1)
     ax.set(xlim=limits, ylim=limits, aspect="equal", xlabel="x", ylabel="y")

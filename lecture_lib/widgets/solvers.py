@@ -17,6 +17,7 @@ from .. import plotting
 from .._validation import FloatArray
 from ..chain import Chain, planar_arm
 from ..ik import METHODS, default_phi0, solve_ik
+from ..plotting import PALETTE
 from .base import (
     Demo,
     View,
@@ -128,17 +129,17 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
     artists: dict[str, Any] = {
         "start": plotting.draw_chain(ax, arm, start, color="0.6", alpha=0.5, base=False,
                                      tip=False, zorder=2),
-        "path": plotting.draw_points(ax, arm.end_effector(start), connect=True, color="C3",
+        "path": plotting.draw_points(ax, arm.end_effector(start), connect=True, color=PALETTE[3],
                                      marker=".", linewidth=1.2, markersize=5),
         "chain": plotting.draw_chain(ax, arm, start),
         "goal": plotting.draw_goal_marker(ax, [goal_x, goal_y], zorder=5),
     }
     curves = plotting.draw_convergence(
-        ax_err, [1.0], floor=1e-16, tol=tol, color="C0", linewidth=1.2, markersize=3,
+        ax_err, [1.0], floor=1e-16, tol=tol, color=PALETTE[0], linewidth=1.2, markersize=3,
         ylabel=r"error $|g - e|$", legend=False,
         styles={"tol": {"color": "0.5", "label": None}})
     artists.update(errors=curves["errors"], tol=curves["tol"],
-                   current=plotting.draw_points(ax_err, [0.0, 1.0], color="C3", markersize=8,
+                   current=plotting.draw_points(ax_err, [0.0, 1.0], color=PALETTE[3], markersize=8,
                                                 zorder=4))
     ax_err.set_ylim(1e-13, 10.0)
     ax_err.set_title("error per iteration")
@@ -177,9 +178,11 @@ def ik_demo(chain: Chain | None = None, goal_x: float = -0.9, goal_y: float = 1.
                 f"|g − e| = {r.errors[k]:.2e}</code>",
                 {"result": r, "k": k, "phi": phi, "e": e, "path": path, "goal": goal})
 
+    edges = ("the workspace's outer and inner edges as dotted circles" if arm.shell[0] > 0
+             else "the edge of the workspace as a dotted circle")
     description = (f"Left: {_what_arm(arm)} at iteration k in blue, the start Φ₀ faint grey, "
                    f"the end effector's path so far as vermillion dots, the goal g as a green "
-                   f"star and the edges of the workspace as dotted circles. Right: the error "
+                   f"star and {edges}. Right: the error "
                    f"|g − e| per iteration in blue on a log scale, iteration k a vermillion "
                    f"dot, the tolerance a dotted grey line. Sliders move g and β, buttons "
                    f"pick the method, the k slider (with Play) scrubs the iterations; a click "
@@ -248,7 +251,7 @@ def ik_methods_demo(chain: Chain | None = None, goal_x: float = 1.2, goal_y: flo
                                    label=m, tip=False, zorder=3 + 0.01 * i)
             for i, m in enumerate(names)}
     goal_marker = plotting.draw_points(ax_arm, [goal_x, goal_y], marker="*", markersize=14,
-                                       color="C3", label="goal g", zorder=5)
+                                       color=PALETTE[3], label="goal g", zorder=5)
     ax_arm.legend(fontsize="x-small", loc="lower left")
     curves = plotting.draw_convergence(ax_err, {m: [1.0] for m in names}, tol=tol)
     ax_err.set_title("error per iteration", fontsize="medium")
@@ -345,8 +348,8 @@ def follow_demo(chain: Chain | None = None, phi: ArrayLike | None = None,
     ax.set_title(title)
     artists: dict[str, Any] = {
         "chain": plotting.draw_chain(ax, arm, start),
-        "goal": plotting.draw_points(ax, e0, marker="*", markersize=14, color="C2", zorder=5),
-        "trail": plotting.draw_points(ax, e0, connect=True, color="C2", linewidth=1,
+        "goal": plotting.draw_points(ax, e0, marker="*", markersize=14, color=PALETTE[2], zorder=5),
+        "trail": plotting.draw_points(ax, e0, connect=True, color=PALETTE[2], linewidth=1,
                                       alpha=0.6),
     }
     reach, base = arm.reach, arm.base[: arm.e_size]
