@@ -3,6 +3,8 @@
     .venv/bin/python benchmarks/latency.py                 # every notebook with a demo
     .venv/bin/python benchmarks/latency.py --quick         # fewer presses, four notebooks
     .venv/bin/python benchmarks/latency.py --kernel-only   # no browser: the kernel's share
+    .venv/bin/python benchmarks/latency.py --browser-only --modes after --demos 1 \
+        01_forward_kinematics.ipynb 06_jacobian_ik.ipynb   # one demo per notebook, blitted
 
 Two parts, each run "before" (``LECTURE_LIB_BLIT=0``: every move redraws the whole figure,
 as the demos did) and "after" (the default: the demo's artists blitted over a cached
@@ -17,7 +19,10 @@ background):
    (p50/p95 over the presses); demos with a draggable goal are dragged for 1.5 s (updates
    per second, and how long after the last mouse move the figure settles). "Frame in the
    page" is keydown to the arrival of the frame's PNG (kernel + transfer); the rest of the
-   figure time is the browser decoding and painting it.
+   figure time is the browser decoding and painting it. "Frames per press" counts the
+   PNG frames the kernel sends while the demo is pressed: those of the demo's own canvas
+   ("own", ideally 1) and of every canvas in the notebook ("all"), and the frames painted
+   on the demo's canvas.
 
 Targets (issue 14): figure p95 <= 50 ms for the 2-D demos, <= 100 ms in 3-D, readout
 <= 35 ms, drag >= 30 updates/s. The machine is shared: run it on a quiet machine, and read
@@ -41,6 +46,30 @@ sys.path.insert(0, str(ROOT / "tests"))  # the browser harness the tests use
 QUICK = ("01_forward_kinematics.ipynb", "05_2d_arm_jacobian.ipynb", "06_jacobian_ik.ipynb",
          "07_jacobian_in_3d.ipynb")
 MODES = (("before", "0"), ("after", "1"))
+
+
+# Every PNG frame the kernel sends (a comm message with a binary buffer), per comm (canvas)
+_JS_FRAME_COUNT = """() => {
+  if (!window.__ikFrames) {
+    window.__ikFrames = {};
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    kernel.iopubMessage.connect((_, msg) => {
+      if (msg.header.msg_type === 'comm_msg' && msg.buffers && msg.buffers.length) {
+        const id = msg.content.comm_id;
+        window.__ikFrames[id] = (window.__ikFrames[id] || 0) + 1;
+      }
+    });
+  }
+  return Object.assign({}, window.__ikFrames);
+}"""
+
+
+def frames_per_press(before: dict, after: dict, presses: int) -> dict:
+    """From two counts of frames per comm: the busiest comm's (the pressed demo's) and all
+    comms' frames per press."""
+    sent = {k: v - before.get(k, 0) for k, v in after.items()}
+    n = max(presses, 1)
+    return {"own": max(sent.values(), default=0) / n, "all": sum(sent.values()) / n}
 
 
 def p(values, q):
@@ -114,7 +143,8 @@ def print_kernel(rows: dict) -> None:
 
 
 # --- the browser ------------------------------------------------------------------------------
-def browser_share(notebooks, presses: int, drag: bool) -> list[dict]:
+def browser_share(notebooks, presses: int, drag: bool, modes=MODES, demos=None
+                  ) -> list[dict]:
     from browser_harness import (
         LabPage,
         LabServer,
@@ -134,27 +164,35 @@ def browser_share(notebooks, presses: int, drag: bool) -> list[dict]:
         browser = launch_chromium(pw, chromium)
         servers = {}
         try:
-            for mode, flag in MODES:
+            for mode, flag in modes:
                 os.environ["LECTURE_LIB_BLIT"] = flag  # the kernels inherit it
                 servers[mode] = LabServer(Path(tmp) / mode,
                                           [ROOT / "notebooks" / nb for nb in notebooks]).start()
             os.environ.pop("LECTURE_LIB_BLIT", None)
             context = browser.new_context(viewport={"width": 1400, "height": 1000})
             for nb in notebooks:
-                for mode, _ in MODES:  # back to back, so both see the same machine load
+                for mode, _ in modes:  # back to back, so both see the same machine load
                     server = servers[mode]
                     page = context.new_page()
                     lab = LabPage(page, server, nb)
                     lab.open()
                     lab.run_all()
-                    demos = lab.demo_outputs()
-                    for i in range(demos.count()):
-                        demo = demos.nth(i)
+                    page.evaluate(_JS_FRAME_COUNT)
+                    outputs = lab.demo_outputs()
+                    for i in range(outputs.count()):
+                        if demos and i + 1 not in demos:
+                            continue
+                        demo = outputs.nth(i)
                         handle = demo.locator(".widget-slider [role='slider']").first
                         handle.scroll_into_view_if_needed()
                         # one step at a time, as a student taps a key (0.4 s apart)
+                        painted0 = demo.evaluate("d => d.__ikProbe ? d.__ikProbe.frames.length : 0")
+                        sent0 = page.evaluate(_JS_FRAME_COUNT)
                         r = measure_key_latency(page, demo, handle, presses, quiet_ms=400)
-                        row = {"notebook": nb, "demo": i + 1, "mode": mode, **r}
+                        fpp = frames_per_press(sent0, page.evaluate(_JS_FRAME_COUNT), presses)
+                        fpp["painted"] = (demo.evaluate("d => d.__ikProbe.frames.length")
+                                          - painted0) / max(presses, 1)
+                        row = {"notebook": nb, "demo": i + 1, "mode": mode, **r, "frames": fpp}
                         if drag and demo.locator(".ik-draggable").count():
                             row["drag"] = measure_drag(page, demo, (0.22, 0.5), (0.34, 0.35))
                         results.append(row)
@@ -175,6 +213,10 @@ def print_row(row: dict) -> None:
             f"{p(canvas, 95):5.0f}   (frame in the page at {p(frame_in, 50):4.0f}: decode + "
             f"paint {p(canvas, 50) - p(frame_in, 50):4.0f})   n = {len(canvas)}, "
             f"missed {row['missed']}")
+    if "frames" in row:
+        f = row["frames"]
+        line += (f"   frames per press: own {f['own']:.2f}, all {f['all']:.2f}, painted "
+                 f"{f['painted']:.2f}")
     if "drag" in row:
         d = row["drag"]
         line += (f"   drag {d['updates_per_s']:4.1f}/s, settles "
@@ -187,11 +229,20 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="4 notebooks, 12 presses")
     parser.add_argument("--kernel-only", action="store_true", help="no browser")
+    parser.add_argument("--browser-only", action="store_true", help="no kernel-only part")
+    parser.add_argument("--modes", choices=("both", "before", "after"), default="both",
+                        help="before (LECTURE_LIB_BLIT=0), after (blitted) or both")
+    parser.add_argument("--demos", default="",
+                        help="the demos to time in each notebook, 1-based: e.g. 1 or 1,3")
+    parser.add_argument("--no-drag", action="store_true", help="only key presses")
     parser.add_argument("--presses", type=int, default=None)
     parser.add_argument("notebooks", nargs="*", help="default: every notebook with a demo")
     args = parser.parse_args(argv)
     presses = args.presses or (12 if args.quick else 30)
-    print_kernel(kernel_share(moves=presses))
+    modes = tuple(m for m in MODES if args.modes in ("both", m[0]))
+    demos = {int(d) for d in args.demos.split(",") if d.strip()}
+    if not args.browser_only:
+        print_kernel(kernel_share(moves=presses))
     if args.kernel_only:
         return
     notebooks = args.notebooks or (
@@ -201,7 +252,7 @@ def main(argv=None) -> None:
     print("\n# In the browser: keydown -> changed readout text / changed canvas pixels, ms "
           "(p50 / p95)")
     t = time.perf_counter()
-    browser_share(notebooks, presses, drag=True)
+    browser_share(notebooks, presses, drag=not args.no_drag, modes=modes, demos=demos)
     print(f"  ({time.perf_counter() - t:.0f} s)")
 
 

@@ -71,7 +71,7 @@ def with_ipympl_canvas(demo):
     canvas.send_binary = lambda data: sent.append(bytes(data))
     # the front end answers a "draw" event at once with a draw request
     canvas.draw_idle = lambda: canvas.handle_event({"type": "draw"})
-    canvas.draw()
+    canvas.handle_event({"type": "draw"})  # its first request (the demo asked for it)
     return canvas, sent
 
 
@@ -151,10 +151,11 @@ def test_a_web_canvas_draws_when_the_browser_asks_and_only_then(ipympl_backend):
     canvas.syncing_data_url = False
     canvas.handle_event({"type": "draw"})  # the browser's first request: a full draw
     assert blitter.full_draws == 1 and events[-1] == "image"
+    n = len(events)
     demo.set(phi1=0.1)
-    demo.set(phi1=0.2)  # two moves before the browser asks: one frame, of the last
-    assert blitter.blits == 0 and events[-2:] == ["draw", "draw"]
-    canvas.handle_event({"type": "draw"})
+    demo.set(phi1=0.2)  # two moves before the browser asks: it is asked once ...
+    assert blitter.blits == 0 and events[n:] == ["draw"]
+    canvas.handle_event({"type": "draw"})  # ... and gets one frame, of the last
     assert blitter.blits == 1 and events[-1] == "image"
     blitted = rgba(canvas)
     canvas.draw()
@@ -358,7 +359,55 @@ def test_a_full_frame_follows_a_burst(ipympl_backend):
     canvas.draw_idle = lambda: canvas.handle_event({"type": "draw"})  # the browser asks
     canvas._image_mode = "diff"
     demo.set(phi1=0.1)
-    assert modes[-1] == "diff"
-    blitter._last_sent -= 1.0  # the burst is over ...
+    demo.set(phi1=0.2)  # a frame right after another: it may replace it in the browser
+    assert modes[-2:] == ["diff", "diff"]
+    blitter._last_frame -= 1.0  # the burst is over ...
     blitter._on_heal()  # ... when the heal timer fires: one full frame
-    assert modes[-1] == "full" and blitter.blits == 2
+    assert modes[-1] == "full" and blitter.blits == 3 and blitter.heals == 1
+    blitter._last_frame -= 1.0
+    blitter._on_heal()  # the full frame starts no burst: no second one
+    assert len(modes) == 4 and blitter.heals == 1
+
+
+def test_a_lone_frame_is_not_followed_by_a_full_frame(ipympl_backend):
+    # single key presses, each after the last frame has been shown: one frame each
+    demo = widgets.fk_demo()
+    canvas, blitter = demo.fig.canvas, demo.blitter
+    modes = []
+    canvas.send_event = lambda kind, **kw: None
+    canvas.send_binary = lambda data: modes.append(canvas._current_image_mode)
+    canvas.syncing_data_url = False
+    canvas.handle_event({"type": "draw"})
+    canvas._image_mode = "diff"
+    for phi in (0.1, 0.2, 0.3):
+        blitter._last_frame -= 1.0
+        blitter._last_sent -= 1.0
+        demo.set(phi1=phi)
+        blitter._on_heal()
+    assert modes[1:] == ["diff"] * 3 and blitter.heals == 0
+
+
+def test_a_move_while_the_browser_is_asked_goes_out_once(ipympl_backend):
+    # the browser has been asked for a frame (here by the full frame after a burst): a
+    # move now is not sent at once, where the answer would follow it at once and could
+    # replace it (an empty difference) before it loaded; the answer has the move, in full
+    demo = widgets.fk_demo()
+    canvas, blitter = demo.fig.canvas, demo.blitter
+    events = []
+    canvas.send_event = lambda kind, **kw: events.append(kind)
+    canvas.send_binary = lambda data: events.append(canvas._current_image_mode)
+    canvas.syncing_data_url = False
+    canvas.handle_event({"type": "draw"})
+    canvas._image_mode = "diff"
+    blitter._burst, blitter._last_frame = True, blitter._last_frame - 1.0
+    blitter._last_sent -= 1.0
+    blitter._on_heal()
+    assert events[-1] == "draw"
+    n = len(events)
+    demo.set(phi1=0.1)  # idle long enough for a direct frame, but the browser is asked
+    assert events[n:] == [] and blitter.blits == 0
+    canvas.handle_event({"type": "draw"})
+    assert events[n:] == ["image_mode", "full"] or events[n:] == ["full"], events[n:]
+    blitted = rgba(canvas)
+    canvas.draw()
+    np.testing.assert_array_equal(blitted, rgba(canvas))

@@ -75,20 +75,31 @@ class Blitter:
     Attributes
     ----------
     full_draws, blits : int
-        How many refreshes needed a full draw and how many were blitted.
+        How many refreshes needed a full draw and how many were blitted (a web canvas's
+        full frames after a burst are blits too).
+    heals : int
+        How many full frames followed a burst (web canvas).
     direct_gap : float
         On a web canvas, a frame goes out at once when nothing was sent for this many
-        seconds (the browser has shown the last frame: a single key press is not kept
-        waiting for a round trip); sooner, the browser asks for it when it is ready.
+        seconds and the browser has not been asked to request one (it has shown the last
+        frame: a single key press is not kept waiting for a round trip); sooner, the
+        browser asks for it when it is ready, and once asked it gets the newest state in
+        one frame.
     heal_after : float
         On a web canvas, this many seconds after the last frame of a burst, one full
         frame follows. The browser paints each frame as a difference over the last one
         and drops a frame that arrives before the previous one has loaded; a full frame
-        repairs what a dropped one would leave behind.
+        repairs what a dropped one would leave behind. A burst is a frame sent within
+        ``direct_gap`` of the one before (the only frames that can overtake one still
+        loading); frames further apart, as single key presses, are not followed by one,
+        and the full frame itself starts no burst.
     """
 
     direct_gap = 0.25
     heal_after = 0.5
+    #: a request asked of the browser (a "draw" sent) and not answered within this many
+    #: seconds is taken as lost (e.g. the page was closed): frames go out directly again
+    request_timeout = 2.0
 
     def __init__(self, fig: Figure, artists: Iterable[Artist]) -> None:
         self.fig = fig
@@ -99,7 +110,11 @@ class Blitter:
         self._key: tuple[Any, ...] | None = None
         self.full_draws = 0
         self.blits = 0
+        self.heals = 0
         self._last_sent = -float("inf")  # time.monotonic() of the last frame or request
+        self._last_frame = -float("inf")  # ... of the last frame
+        self._asked: float | None = None  # ... of a "draw" sent, until the browser asks
+        self._burst = False  # a frame followed another within direct_gap: heal after it
         canvas = fig.canvas
         canvas.mpl_connect("draw_event", self._on_draw)
         # a web canvas (ipympl, webagg): the browser asks for each frame when it has shown
@@ -151,18 +166,33 @@ class Blitter:
         self._sent()
 
     def _sent(self) -> None:
-        self._last_sent = time.monotonic()
-        if self._heal is not None:
+        now = time.monotonic()
+        if now - self._last_frame < self.direct_gap:
+            self._burst = True  # this frame may overtake the last one in the browser
+        self._last_frame = self._last_sent = now
+        if self._heal is not None and self._burst:
             self._heal.stop()
             self._heal.start()  # a full frame once the burst is over
 
+    def _asked_browser(self) -> bool:
+        """True while a "draw" sent to the browser has not been answered by a request."""
+        return (self._asked is not None
+                and time.monotonic() - self._asked < self.request_timeout)
+
     def _on_heal(self) -> None:
-        if time.monotonic() - self._last_sent >= 0.9 * self.heal_after:
-            # webagg's "refresh": the next frame is a full one (requested as usual)
-            self.fig.canvas.handle_event({"type": "refresh"})  # type: ignore[attr-defined]
+        if not self._burst:
+            return
+        if time.monotonic() - self._last_frame < 0.9 * self.heal_after:
+            return  # a frame went out since (the timer was started again)
+        self._burst = False
+        self.heals += 1
+        self._asked = time.monotonic()
+        # webagg's "refresh": the next frame is a full one (requested as usual)
+        self.fig.canvas.handle_event({"type": "refresh"})  # type: ignore[attr-defined]
 
     def _on_draw_request(self, event: Any) -> None:
         """The browser asks for a frame: blit if the background still holds, else draw."""
+        self._asked = None
         if self._can_blit():
             self._blit()
         else:
@@ -174,17 +204,23 @@ class Blitter:
         """Show the artists as they are now.
 
         Returns ``"blit"`` (sent at once), ``"requested"`` on a web canvas (the browser
-        asks for the frame when it has shown the last one; then it is blitted or drawn), or
+        asks for the frame when it has shown the last one, or has been asked already;
+        then it is blitted or drawn), or
         ``"draw"`` (a full draw is requested: no background yet, or the limits, size or
         dpi changed).
         """
         canvas = self.fig.canvas
         if self._web:
+            if self._asked_browser():
+                # a request is on its way: it gets this state, in one frame (a frame sent
+                # now would be followed at once by the answer to it, which could replace
+                # it in the browser before it loaded: an empty difference shown instead)
+                return "requested"
             if self._can_blit() and time.monotonic() - self._last_sent >= self.direct_gap:
                 self._blit()  # the browser is idle: no round trip
                 return "blit"
+            self._asked = self._last_sent = time.monotonic()
             canvas.draw_idle()  # sends "draw": the browser answers with a request
-            self._last_sent = time.monotonic()
             return "requested"
         if not self._can_blit():
             self.full_draws += 1
