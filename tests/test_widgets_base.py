@@ -160,3 +160,18 @@ def test_a_demo_needs_a_description():
     fig, _ = plotting.new_figure()
     with pytest.raises(TypeError, match="description"):
         widgets.Demo(fig, {}, {}, lambda: ("", {}), title="t")
+
+
+def test_the_browsers_rounding_of_a_value_set_by_the_kernel_is_not_a_move():
+    # the page sends back -0.85 as -0.8499999999999999: solving again for it would be a
+    # second update per drag step (and an old value arriving late would step the goal back)
+    demo = make_demo()
+    calls = []
+    update = demo.update
+    demo.update = lambda **v: calls.append(v) or update(**v)
+    demo.controls["a"].value = 0.8
+    assert len(calls) == 1 and demo.state == {"a": 0.8}
+    demo.controls["a"].value = float(np.nextafter(0.8, 1.0))  # the next float up
+    assert len(calls) == 1
+    demo.controls["a"].value = 0.81  # a real move
+    assert len(calls) == 2 and demo.state == {"a": 0.81}

@@ -347,6 +347,20 @@ def pose(chain: Chain, phi: ArrayLike | None, default: Sequence[float] = (),
     return arr
 
 
+#: A float control's change smaller than this fraction of its range is the browser's
+#: rounding of a value the kernel set (-0.85 comes back as -0.8499999999999999), not a move.
+ECHO = 1e-9
+
+
+def _echo(change: Mapping[str, Any]) -> bool:
+    """Whether ``change`` only rounds a float control's value (nothing to redraw)."""
+    old, new, owner = change.get("old"), change.get("new"), change.get("owner")
+    if not (isinstance(old, float) and isinstance(new, float)):
+        return False
+    span = abs(float(getattr(owner, "max", 1.0)) - float(getattr(owner, "min", 0.0))) or 1.0
+    return abs(new - old) <= ECHO * span
+
+
 # --- the demo ---------------------------------------------------------------------------------
 @dataclass(eq=False)
 class Demo:
@@ -468,7 +482,7 @@ class Demo:
     def _on_change(self, change: Mapping[str, Any]) -> None:
         if self._busy:  # moved by update itself (or by set): picked up by that pass
             self._moved = True
-        else:
+        elif not _echo(change):
             self._refresh()
 
     def _refresh(self, passes: int = 3) -> None:
