@@ -194,3 +194,15 @@ def path_derivatives(r: Callable[[FloatArray], ArrayLike], t: float
     h = np.finfo(float).eps ** 0.25 * max(1.0, abs(t))
     a = numerical_jacobian(lambda s: numerical_jacobian(r, s)[:, 0], [t], h=h)[:, 0]
     return np.asarray(v, dtype=float), np.asarray(a, dtype=float)
+
+
+def wrap_angles(phi: ArrayLike) -> FloatArray:
+    """Angles wrapped to (−π, π], so that equal joint positions print equal.
+
+    Examples
+    --------
+    >>> wrap_angles([np.pi, -np.pi, 3 * np.pi / 2]) / np.pi
+    array([ 1. ,  1. , -0.5])
+    """
+    wrapped: FloatArray = np.pi - (np.pi - np.asarray(phi, dtype=float)) % (2.0 * np.pi)
+    return wrapped

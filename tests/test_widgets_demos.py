@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import lecture_lib as ll
-from lecture_lib import plotting, widgets
+from lecture_lib import analysis, plotting, widgets
 from lecture_lib.widgets import methods
 
 ARM2 = ll.planar_arm([1.0, 1.0])
@@ -184,7 +184,7 @@ def test_ccd_demo_draws_each_turn(ccd, turn):
     np.testing.assert_allclose(xy(ccd.artists["current"]), [[turn, error]])
     text = ccd.readout.value
     assert f"|g − e| = {error:.3f}" in text and f"turn {turn} of 9" in text
-    wrapped = ccd.state["phi"] if turn == 0 else methods.wrap_angles(poses[turn])
+    wrapped = ccd.state["phi"] if turn == 0 else analysis.wrap_angles(poses[turn])
     assert np.all((-np.pi < wrapped) & (wrapped <= np.pi))
     if turn == 0:
         assert ccd.state["joint"] is None and len(xy(ccd.artists["d_e"])) == 0
@@ -268,7 +268,7 @@ def test_a_click_picks_the_start_on_the_grid(basins, click):
     np.testing.assert_array_equal(basins.state["result"].phis, r.phis)
     np.testing.assert_allclose(xy(basins.artists["start"]["links"]), ARM2.joint_positions(start))
     np.testing.assert_allclose(xy(basins.artists["path"]), [ARM2.end_effector(p) for p in r.phis])
-    np.testing.assert_allclose(xy(basins.artists["end_mark"]), [methods.wrap_angles(r.phi)])
+    np.testing.assert_allclose(xy(basins.artists["end_mark"]), [analysis.wrap_angles(r.phi)])
     label = plotting.basin_labels([r.status], r.phi[None])[0]
     row, col = basins.state["pixel"]
     assert basins.state["label"] == label == basins.state["pixel_label"]

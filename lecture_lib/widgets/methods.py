@@ -43,18 +43,6 @@ LAMBDA_RANGE = (1e-3, 1.0)
 _SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 
 
-def wrap_angles(phi: ArrayLike) -> FloatArray:
-    """Angles wrapped to (−π, π], so that equal joint positions print equal.
-
-    Examples
-    --------
-    >>> wrap_angles([np.pi, -np.pi, 3 * np.pi / 2]) / np.pi
-    array([ 1. ,  1. , -0.5])
-    """
-    wrapped: FloatArray = np.pi - (np.pi - np.asarray(phi, dtype=float)) % (2.0 * np.pi)
-    return wrapped
-
-
 def _arms_line(chain: Chain, phis: ArrayLike) -> FloatArray:
     """The vertices of every pose in ``phis``, one polyline each, separated by NaN rows:
     many faint arms in one Line2D."""
@@ -421,7 +409,7 @@ def ccd_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
             head = (f"turn {t} of {sweeps * M} (sweep {(t - 1) // M + 1}): joint {i + 1} "
                     f"turned by Δφ{sub} = {dphi:+.3f} rad")
             state.update(joint=i + 1, dphi=dphi)
-        return (f"<code>{head}</code><br><code>Φ = {vector_text(wrap_angles(phi))} "
+        return (f"<code>{head}</code><br><code>Φ = {vector_text(analysis.wrap_angles(phi))} "
                 f"(wrapped to (−π, π]), e = {vector_text(e)}, |g − e| = {errors[t]:.3f}"
                 "</code>", state)
 
@@ -582,7 +570,7 @@ def basins_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
         artists["cross"][0].set_xdata([start[0], start[0]])
         artists["cross"][1].set_ydata([start[1], start[1]])
         plotting.update_points(artists["start_mark"], start)
-        wrapped = wrap_angles(r.phis)
+        wrapped = analysis.wrap_angles(r.phis)
         jumps = np.abs(np.diff(wrapped, axis=0)).max(axis=1, initial=0.0) > np.pi
         rows: list[Any] = [wrapped[:1]]
         for k in range(1, len(wrapped)):  # break the line where an angle wraps around
@@ -602,8 +590,8 @@ def basins_demo(chain: Chain | None = None, goal: ArrayLike = (1.2, 0.8),
         text = (f"<code>{method} from the start Φ₀ = {vector_text(start)}: {r.status} after "
                 f"{r.iterations} iterations</code><br><code>the end: <b aria-hidden='true' "
                 f"style='color:{hex_color}'>■</b> {name}; final Φ = "
-                f"{vector_text(wrap_angles(r.phi))} (wrapped)</code><br><code>path: the joints "
-                f"travel Σ‖ΔΦ‖ = {travel:.2f} rad, the tip {tip_length:.2f}</code>")
+                f"{vector_text(analysis.wrap_angles(r.phi))} (wrapped)</code><br><code>path: "
+                f"the joints travel Σ‖ΔΦ‖ = {travel:.2f} rad, the tip {tip_length:.2f}</code>")
         return text, {"start": start, "method": method, "result": r, "label": label,
                       "pixel_label": int(pixels[row, col]), "travel": travel,
                       "tip_length": tip_length, "pixel": (row, col)}
