@@ -130,6 +130,13 @@ def image_bundle(png: bytes, text: str, alt: str | None, width: int | None = Non
     return data, ({"image/png": shown} if shown else {})
 
 
+def _checked_alt(alt: object) -> str:
+    """``alt``, an image's text alternative: a non-empty string."""
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError(f"alt must be a non-empty description of the figure, got {alt!r}")
+    return alt
+
+
 class Picture:
     """A still image of a figure for a notebook cell: PNG, a fixed text and an alt text.
 
@@ -140,11 +147,9 @@ class Picture:
     """
 
     def __init__(self, fig: Figure, dpi: int = STILL_DPI, alt: str | None = None) -> None:
-        if alt is not None and (not isinstance(alt, str) or not alt.strip()):
-            raise ValueError(f"alt must be a non-empty description of the figure, got {alt!r}")
+        self.alt = None if alt is None else _checked_alt(alt)
         self.data = png_bytes(fig, dpi)
         self.text = repr(fig)
-        self.alt = alt
         plt.close(fig)
 
     def _repr_mimebundle_(self, include: object = None, exclude: object = None
@@ -165,9 +170,7 @@ def show(fig: Figure, alt: str, dpi: int = STILL_DPI) -> None:
     """
     from IPython.display import display
 
-    if not isinstance(alt, str) or not alt.strip():
-        raise ValueError(f"alt must be a non-empty description of the figure, got {alt!r}")
-    display(picture(fig, alt=alt, dpi=dpi))  # type: ignore[no-untyped-call]
+    display(picture(fig, alt=_checked_alt(alt), dpi=dpi))  # type: ignore[no-untyped-call]
 
 
 # --- 2-D or 3-D lines -----------------------------------------------------------------------
