@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 from collections.abc import Callable, Sequence
 from typing import Any, TypeAlias, TypeVar
@@ -22,17 +23,20 @@ def _reject_complex(name: str, value: object) -> None:
 def as_float(name: str, value: object, *, positive: bool = False,
              allow_inf: bool = False) -> float:
     """Return ``value`` as a finite Python float, or raise naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.ndarray)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    _reject_complex(name, value)
-    try:
-        arr = np.asarray(value, dtype=float)
-    except OverflowError:
-        raise ValueError(f"{name} must be finite, got {value!r}") from None
-    if arr.ndim != 0:
-        raise ValueError(f"{name} must be a scalar, got an array of shape {arr.shape}")
-    x = float(arr)
-    if np.isnan(x) or (not allow_inf and not np.isfinite(x)):
+    if type(value) is float:  # the common case, checked without numpy
+        x = value
+    else:
+        if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.ndarray)):
+            raise TypeError(f"{name} must be a real number, got {value!r}")
+        _reject_complex(name, value)
+        try:
+            arr = np.asarray(value, dtype=float)
+        except OverflowError:
+            raise ValueError(f"{name} must be finite, got {value!r}") from None
+        if arr.ndim != 0:
+            raise ValueError(f"{name} must be a scalar, got an array of shape {arr.shape}")
+        x = float(arr)
+    if math.isnan(x) or (not allow_inf and not math.isfinite(x)):
         raise ValueError(f"{name} must be finite, got {x}")
     if positive and x <= 0:
         raise ValueError(f"{name} must be > 0, got {x}")
@@ -160,7 +164,8 @@ def safe_ndim(value: object) -> int:
 def check_count(name: str, value: object, minimum: int = 1, maximum: int = 10**9) -> int:
     """An integer in [``minimum``, ``maximum``]: TypeError for a non-integer, ValueError
     when out of range."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+    if type(value) is not int and (isinstance(value, bool)
+                                   or not isinstance(value, numbers.Integral)):
         raise TypeError(f"{name} must be an integer >= {minimum}, got {value!r}")
     count = int(value)
     if not minimum <= count <= maximum:

@@ -167,6 +167,8 @@ class Chain:
         K = np.array([skew(a) if isinstance(j, Hinge) else np.zeros((3, 3))
                       for j, a in zip(joints, self._axes, strict=True)])
         self._K, self._K2 = K, K @ K
+        self._axis_offset = np.stack([self._axes, self._offsets], axis=-1)  # (M, 3, 2)
+        self._tip_frame = np.column_stack([self.tip, self.tip_rotation])  # (3, 4)
         self._has_slider = not bool(np.all(self._is_hinge))
         lims = [j.limits if j.limits is not None else (-np.inf, np.inf) for j in joints]
         for i, (joint, (lo, hi)) in enumerate(zip(joints, lims, strict=True)):
@@ -407,14 +409,16 @@ class Chain:
         R[0] = _EYE3
         for i in range(M):
             np.matmul(R[i], local[i], out=R[i + 1])
-        axes = (R[:M] @ self._axes[:, :, None])[..., 0]
+        moved = R[:M] @ self._axis_offset  # (M, 3, 2): R_{i-1} a_i and R_{i-1} r_i
+        axes = moved[..., 0]
         steps = np.empty((M + 1, 3))
-        steps[:M] = (R[:M] @ self._offsets[:, :, None])[..., 0]
-        steps[M] = R[M] @ self.tip
+        steps[:M] = moved[..., 1]
+        end = R[M] @ self._tip_frame  # (3, 4): R_M tip, then R_M R_tip
+        steps[M] = end[:, 0]
         if self._has_slider:
             steps[1:] += np.where(self._is_hinge, 0.0, phi)[:, None] * axes
-        points = np.cumsum(steps, axis=0)
-        return Kinematics(points[:M], axes, points[M], R[M] @ self.tip_rotation)
+        points = np.add.accumulate(steps, axis=0)
+        return Kinematics(points[:M], axes, points[M], end[:, 1:])
 
     def _kinematics_batch(self, phis: FloatArray) -> Kinematics:
         """Many poses (B, M): the same recurrence, each product serving the whole batch::
@@ -554,13 +558,6 @@ class Chain:
         T[..., 3, 3] = 1.0
         return T
 
-    def _orientation_rows(self, k: Kinematics) -> FloatArray:
-        """(..., 3, M): a'ᵢ for a hinge, 0 for a slider."""
-        rows = np.swapaxes(k.axes, -1, -2).copy()
-        if self._has_slider:
-            rows[..., :, ~self._is_hinge] = 0.0
-        return cast(FloatArray, rows)
-
     def frame_and_jacobian(self, phi: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """The end frame (4, 4) and the full-pose Jacobian (6, M) (planar: (3, M)) from one
         FK pass, what a full-pose IK iteration needs; with a leading B for a batch."""
@@ -574,8 +571,12 @@ class Chain:
         columns = self._columns(k)[..., :n, :]
         if not orientation:
             return columns
-        rows = self._orientation_rows(k)[..., 3 - self.angle_size:, :]
-        return np.concatenate([columns, rows], axis=-2)
+        J = np.empty((*columns.shape[:-2], n + self.angle_size, self.dof))
+        J[..., :n, :] = columns
+        J[..., n:, :] = np.swapaxes(k.axes, -1, -2)[..., 3 - self.angle_size:, :]  # a'ᵢ
+        if self._has_slider:
+            J[..., n:, ~self._is_hinge] = 0.0  # a slider turns nothing
+        return J
 
     @property
     def angle_size(self) -> int:
@@ -635,14 +636,14 @@ class PlanarArm(Chain):
         """The lecture's closed form, for every link at once (and every pose of a batch):
         link i points along the sum of the angles before it,
         e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
-        if np.abs(phi).max(initial=0.0) > 1e9:  # so huge that their running sum could overflow
-            phi = np.remainder(phi, 2.0 * np.pi)
-        theta = np.cumsum(phi, axis=-1)
+        theta = np.add.accumulate(phi, axis=-1)  # φ₁, φ₁ + φ₂, …
+        if not np.isfinite(theta[..., -1]).all():  # angles so huge that their sum overflowed
+            theta = np.add.accumulate(np.remainder(phi, 2.0 * np.pi), axis=-1)
         cos, sin = np.cos(theta), np.sin(theta)
         links = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
         links[..., 1:, 0] = self._lengths * cos
         links[..., 1:, 1] = self._lengths * sin
-        ends = np.cumsum(links, axis=-2)
+        ends = np.add.accumulate(links, axis=-2)
         axes = self._up if phi.ndim == 1 else np.broadcast_to(self._up, (*phi.shape, 3))
         c, s = cos[..., -1], sin[..., -1]  # the last link's direction: R_e turns by Σ φᵢ
         R = np.zeros((*phi.shape[:-1], 3, 3))

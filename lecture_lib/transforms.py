@@ -9,9 +9,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from ._validation import FloatArray, as_array, as_float, as_stack, as_vector, unit_vector
+
+_EYE = np.eye(3)
+_EYE.setflags(write=False)
 
 
 def skew(a: ArrayLike) -> FloatArray:
@@ -118,11 +121,18 @@ def as_rotation(name: str, R: ArrayLike, atol: float = 1e-6) -> FloatArray:
     as the nearest exact rotation, or a ValueError naming ``name``."""
     M = as_array(name, R, (3, 3))
     if (not float(np.max(np.abs(M))) <= 1.0 + atol  # a rotation's entries lie in [-1, 1]
-            or not np.allclose(M.T @ M, np.eye(3), atol=atol) or np.linalg.det(M) <= 0):
+            or not _orthonormal(M, atol) or np.linalg.det(M) <= 0):
         raise ValueError(f"{name} must be a rotation matrix (orthonormal, det +1), got "
                          f"{np.round(M, 6).tolist()}")
     U, _, Vt = np.linalg.svd(M)
     return U @ Vt  # type: ignore[no-any-return]
+
+
+def _orthonormal(R: FloatArray, atol: float) -> NDArray[np.bool_]:
+    """Whether RᵀR = I within ``atol`` (as ``np.allclose`` judges: atol + 1e-5 |I|), for one
+    R (3, 3) or each of a stack (B, 3, 3)."""
+    gram = np.swapaxes(R, -1, -2) @ R
+    return np.all(np.abs(gram - _EYE) <= atol + 1e-5 * _EYE, axis=(-2, -1))
 
 
 def as_rotations(name: str, Rs: FloatArray, atol: float = 1e-6) -> FloatArray:
@@ -135,9 +145,7 @@ def as_rotations(name: str, Rs: FloatArray, atol: float = 1e-6) -> FloatArray:
     """
     Rs = np.asarray(Rs, dtype=float).reshape(-1, 3, 3)
     with np.errstate(all="ignore"):
-        gram = np.einsum("bji,bjk->bik", Rs, Rs)
-        ok = ((np.max(np.abs(Rs), axis=(1, 2)) <= 1.0 + atol)
-              & np.all(np.abs(gram - np.eye(3)) <= atol + 1e-5 * np.eye(3), axis=(1, 2))
+        ok = ((np.max(np.abs(Rs), axis=(1, 2)) <= 1.0 + atol) & _orthonormal(Rs, atol)
               & (np.linalg.det(Rs) > 0))
     for b in np.flatnonzero(~ok)[:1]:
         as_rotation(f"{name}[{b}] rotation", Rs[b])  # raises, with the message of one

@@ -27,7 +27,7 @@ from .settings import (
     start_poses,
 )
 from .skeleton import Skeleton
-from .steps import ccd_sweep, clamp_step, norms, step_within_limits
+from .steps import ccd_sweep, clamp_step, clip, norms, step_within_limits
 from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
 
 
@@ -67,7 +67,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
             de = clamp_step(s.beta * r, s.max_step)
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
                                       s.joint_scale, s.null_motion(phi, de))
-            phi = np.clip(phi + dphi, chain.lower, chain.upper)
+            phi = clip(phi + dphi, chain.lower, chain.upper)
         r, J = g.residual(chain, phi)
         error, angle = g.errors(r)
         cost = norms(r)

@@ -29,6 +29,10 @@ from .steps import norms
 from .stopping import beyond_reach
 
 
+#: A 4x4 frame's last row.
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 @dataclass(frozen=True)
 class Goal:
     """g for one goal (``position`` (N,), ``rotation`` (3, 3)) or a batch ((B, N), (B, 3, 3)).
@@ -153,7 +157,7 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
         shape = (None, chain.e_size) if batch else (chain.e_size,)
         return Goal(_near(name, as_array(name, goal, shape)), None, weight)
     T = as_array(name, goal, (None, 4, 4) if batch else (4, 4))
-    if not np.allclose(T[..., 3, :], [0.0, 0.0, 0.0, 1.0]):
+    if not np.all(np.abs(T[..., 3, :] - _LAST_ROW) <= 1e-8 + 1e-5 * _LAST_ROW):  # allclose
         raise ValueError(f"{name} must be a position ({chain.e_size},) or a 4x4 frame whose "
                          f"last row is [0, 0, 0, 1]")
     rotations = T[..., :3, :3]

@@ -31,7 +31,7 @@ from .settings import (
     start_poses,
 )
 from .skeleton import Skeleton
-from .steps import ccd_sweep, clamp_step, norms, step_within_limits
+from .steps import ccd_sweep, clamp_step, clip, norms, step_within_limits
 from .stopping import (
     CONVERGED,
     GO_ON,
@@ -48,8 +48,9 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
     beyond, floor = goal.beyond_reach(chain, s.tol)       # is g outside what e can reach?
     r, J = goal.residual(chain, phi)                      # g − e and J(e, Φ) at the start
     error, angle = goal.errors(r)
+    cost = float(norms(r))
     phis, errors, angles = [phi], [float(error)], [float(angle)]
-    best, since = (phi, r, float(norms(r))), 0            # the best pose so far, and since when
+    best, since = (phi, r, cost), 0                       # the best pose so far, and since when
     for k in range(s.max_iter + 1):
         # while (e is too far from g), and not stuck
         status = int(stop_code(chain, s.method, r, J, phi, error, angle, since, beyond, floor,
@@ -66,15 +67,16 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
             z = s.null_motion(phi, de)                        # a second task's z = −k ∇H, or None
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
                                       s.joint_scale, z)  # ΔΦ = J⁻¹ Δe (+ (I − J⁺J) z)
-            phi = np.clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits
+            phi = clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits
         r, J = goal.residual(chain, phi)                  # compute the new e vector (and J)
         error, angle = goal.errors(r)
+        cost = float(norms(r))
         phis.append(phi)
         errors.append(float(error))
         angles.append(float(angle))
         since += 1
-        if improved(norms(r), best[2]):
-            best, since = (phi, r, float(norms(r))), 0
+        if improved(cost, best[2]):
+            best, since = (phi, r, cost), 0
     phi, r, _ = best
     error, angle = goal.errors(r)
     return IKResult(phi=phi, converged=status == CONVERGED, status=STATUSES[status],

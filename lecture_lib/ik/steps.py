@@ -7,6 +7,7 @@ per goal (B,).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TypeAlias, cast
 
@@ -30,7 +31,7 @@ StepRule: TypeAlias = Callable[[FloatArray, FloatArray, "FloatArray | float"], F
 # --- linear algebra for one J (N, M) or a batch (B, N, M) alike -----------------------------
 def transposed(J: FloatArray) -> FloatArray:
     """Jᵀ, for one J or a batch."""
-    return np.swapaxes(J, -1, -2)
+    return J.T if J.ndim == 2 else np.swapaxes(J, -1, -2)
 
 
 def matvec(A: FloatArray, x: FloatArray) -> FloatArray:
@@ -46,6 +47,58 @@ def dot(u: FloatArray, v: FloatArray) -> FloatArray:
 def sum_of_squares(A: FloatArray) -> FloatArray:
     """‖A‖²_F of one matrix, or of each matrix in a batch."""
     return cast(FloatArray, np.vdot(A, A) if A.ndim == 2 else np.einsum("...nm,...nm->...", A, A))
+
+
+def solve_spd(A: FloatArray, b: FloatArray) -> FloatArray:
+    """x with A x = b, for one symmetric positive definite A (N, N) and b (N,).
+
+    For N = 2 or 3 (a position goal's J Jᵀ + λ² I) by Cholesky, A = L Lᵀ, on plain
+    numbers: for so small a matrix ``np.linalg.solve`` spends far longer in its call than in
+    its arithmetic. A pivot that is not positive and finite (A not safely positive definite,
+    or its entries so large that they overflow) falls back to ``np.linalg.solve``.
+
+    Examples
+    --------
+    >>> solve_spd(np.array([[4.0, 2.0], [2.0, 3.0]]), np.array([2.0, 1.0]))
+    array([0.5, 0. ])
+    """
+    n = b.shape[0]
+    if n == 2:
+        (a00, a01), (_, a11) = A.tolist()
+        l00 = math.sqrt(a00) if a00 > 0.0 else 0.0
+        l10 = a01 / l00 if 0.0 < l00 < math.inf else math.nan
+        d11 = a11 - l10 * l10
+        if 0.0 < d11 < math.inf:
+            l11 = math.sqrt(d11)
+            b0, b1 = b.tolist()
+            z0 = b0 / l00
+            z1 = (b1 - l10 * z0) / l11               # L z = b
+            x1 = z1 / l11
+            return np.array([(z0 - l10 * x1) / l00, x1])  # Lᵀ x = z
+    elif n == 3:
+        (a00, a01, a02), (_, a11, a12), (_, _, a22) = A.tolist()
+        l00 = math.sqrt(a00) if a00 > 0.0 else 0.0
+        if 0.0 < l00 < math.inf:
+            l10, l20 = a01 / l00, a02 / l00
+            d11 = a11 - l10 * l10
+            l11 = math.sqrt(d11) if 0.0 < d11 < math.inf else 0.0
+            l21 = (a12 - l20 * l10) / l11 if l11 > 0.0 else math.nan
+            d22 = a22 - l20 * l20 - l21 * l21
+            if 0.0 < d22 < math.inf:
+                l22 = math.sqrt(d22)
+                b0, b1, b2 = b.tolist()
+                z0 = b0 / l00
+                z1 = (b1 - l10 * z0) / l11
+                z2 = (b2 - l20 * z0 - l21 * z1) / l22   # L z = b
+                x2 = z2 / l22
+                x1 = (z1 - l21 * x2) / l11
+                return np.array([(z0 - l10 * x1 - l20 * x2) / l00, x1, x2])  # Lᵀ x = z
+    return cast(FloatArray, np.linalg.solve(A, b))
+
+
+def clip(phi: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
+    """Φ clamped into [lower, upper] (what ``np.clip`` gives, without its call overhead)."""
+    return cast(FloatArray, np.minimum(np.maximum(phi, lower), upper))
 
 
 def norms(v: FloatArray) -> FloatArray:
@@ -103,7 +156,7 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     A = J @ transposed(J)
     if A.ndim == 2:
         A.flat[:: A.shape[0] + 1] += lam2  # J Jᵀ + λ² I
-        return transposed(J) @ np.linalg.solve(A, de)
+        return J.T @ solve_spd(A, de)
     A += lam2[..., None, None] * np.eye(A.shape[-1])
     return matvec(transposed(J), cast(FloatArray, np.linalg.solve(A, de[..., None])[..., 0]))
 

@@ -53,8 +53,10 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
 def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: FloatArray,
               error: FloatArray, angle: FloatArray, since: NDArray[np.int_] | int,
               beyond: NDArray[np.bool_], floor: FloatArray, *, tol: float, angle_tol: float,
-              patience: int, last: bool, scale: FloatArray | None = None) -> NDArray[np.int_]:
-    """The status each goal stops with now, or ``GO_ON``.
+              patience: int, last: bool,
+              scale: FloatArray | None = None) -> NDArray[np.int_] | int:
+    """The status each goal stops with now, or ``GO_ON``: (B,) codes for a batch, one
+    ``int`` for one goal.
 
     ``r`` is g − e and J its Jacobian (for a full pose, the weighted position and
     orientation rows); ``error`` and ``angle`` are the position and orientation errors.
@@ -69,6 +71,9 @@ def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: F
     ``scale`` measures the joints in their own units, as for the step (see
     :func:`~lecture_lib.ik.steps.step_within_limits`).
     """
+    done = (error <= tol) & (angle <= angle_tol)
+    if r.ndim == 1 and done:  # one goal: the same rules on plain numbers
+        return CONVERGED
     if scale is not None:
         J = J * scale
     grad = matvec(transposed(J), r)  # Jᵀ(g − e) = −∇ ½‖g − e‖²
@@ -76,15 +81,12 @@ def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: F
         grad = np.where(pinned_joints(phi, grad, chain.lower, chain.upper), 0.0, grad)
     stationary = dot(grad, grad) <= STATIONARY**2 * sum_of_squares(J) * dot(r, r)
     stuck = stationary | (since >= patience) | (beyond & (error <= floor))
-    done = (error <= tol) & (angle <= angle_tol)
-    if r.ndim == 1:  # one goal: the same rules on plain numbers (no array calls)
-        if done:
-            return np.array(CONVERGED)
+    if r.ndim == 1:
         if stuck:
-            return np.array(UNREACHABLE if beyond else STALLED)
+            return UNREACHABLE if beyond else STALLED
         if method == "inverse" and not np.linalg.cond(J) < SINGULAR_COND:
-            return np.array(SINGULAR)
-        return np.array(MAX_ITER if last else GO_ON)
+            return SINGULAR
+        return MAX_ITER if last else GO_ON
     code = np.where(done, CONVERGED,
                     np.where(stuck, np.where(beyond, UNREACHABLE, STALLED), GO_ON))
     if method == "inverse":
