@@ -636,9 +636,9 @@ class PlanarArm(Chain):
         """The lecture's closed form, for every link at once (and every pose of a batch):
         link i points along the sum of the angles before it,
         e = Σ lᵢ (cos(φ₁ + … + φᵢ), sin(φ₁ + … + φᵢ))."""
+        if phi.size and np.abs(phi).max() > 1e9:  # so huge that their running sum could overflow
+            phi = np.remainder(phi, 2.0 * np.pi)
         theta = np.add.accumulate(phi, axis=-1)  # φ₁, φ₁ + φ₂, …
-        if not np.isfinite(theta[..., -1]).all():  # angles so huge that their sum overflowed
-            theta = np.add.accumulate(np.remainder(phi, 2.0 * np.pi), axis=-1)
         cos, sin = np.cos(theta), np.sin(theta)
         links = np.zeros((*phi.shape[:-1], phi.shape[-1] + 1, 3))
         links[..., 1:, 0] = self._lengths * cos

@@ -47,7 +47,7 @@ REMOVED: Mapping[str, tuple[str, ...]] = {
     "06_full_pose": ("lecture_lib.ik", "lecture_lib.tree", "lecture_lib.transforms:rotation_vector",
                      "lecture_lib.transforms:_rotation_vector_one",
                      "lecture_lib.chain:Chain.kinematics", "lecture_lib.chain:Chain.joint_axes",
-                     "lecture_lib.chain:Chain._orientation_rows", *_CHAIN_JACOBIAN),
+                     *_CHAIN_JACOBIAN),
     "07_beyond_inverse": ("lecture_lib.ik",),
     "08_null_space": ("lecture_lib.ik", "lecture_lib.tree"),
 }
@@ -76,8 +76,7 @@ FLAGGED: Mapping[str, frozenset[str]] = {
     "singular_angle": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
                                  "jacobian_at", "numerical_jacobian"}),
     "orientation_rows": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
-                                   "jacobian_at", "joint_axes", "kinematics",
-                                   "_orientation_rows"}),
+                                   "jacobian_at", "joint_axes", "kinematics"}),
     "orientation_error": frozenset({"rotation_vector", "_rotation_vector_one", "solve_ik",
                                     "solve_ik_batch"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),
