@@ -20,6 +20,7 @@ from .sdls import SDLS_MAX_ANGLE, step_sdls
 from .settings import ALL_METHODS, METHODS, MORE_METHODS, default_phi0
 from .solve import solve_ik
 from .steps import (
+    LAMBDA0,
     SINGULAR_COND,
     STEPS,
     adaptive_damping,
@@ -36,6 +37,7 @@ from .stopping import STATUSES
 
 __all__ = [
     "ALL_METHODS",
+    "LAMBDA0",
     "METHODS",
     "MORE_METHODS",
     "NULLSPACE_METHODS",

@@ -22,7 +22,7 @@ from ..tree import Tree
 from .nullspace import Secondary, check_secondary
 from .sdls import step_sdls
 from .skeleton import Skeleton
-from .steps import STEPS, StepRule, adaptive_damping
+from .steps import LAMBDA0, STEPS, StepRule, adaptive_damping
 
 #: The lecture's methods (part 1): the Jacobian's inverse and its stand-ins, and CCD.
 METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
@@ -130,7 +130,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         angle_tol=check_tol(angle_tol, "angle_tol"), weight=0.5 * scale,
         max_iter=check_count("max_iter", max_iter, minimum=1),
         damping=None if damping is None else _damping(damping, scale),
-        lam0=1e-3 * scale,
+        lam0=LAMBDA0 * scale,
         max_step=0.25 * scale if max_step is None else as_float("max_step", max_step,
                                                                  positive=True),
         patience=check_count("patience", patience, minimum=1),
