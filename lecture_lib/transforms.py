@@ -7,6 +7,7 @@ The lecture: "r transforms as a position [r_x r_y r_z 1] and a transforms as a d
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -132,7 +133,8 @@ def _orthonormal(R: FloatArray, atol: float) -> NDArray[np.bool_]:
     """Whether RᵀR = I within ``atol`` (as ``np.allclose`` judges: atol + 1e-5 |I|), for one
     R (3, 3) or each of a stack (B, 3, 3)."""
     gram = np.swapaxes(R, -1, -2) @ R
-    return np.all(np.abs(gram - _EYE) <= atol + 1e-5 * _EYE, axis=(-2, -1))
+    return cast(NDArray[np.bool_],
+                np.all(np.abs(gram - _EYE) <= atol + 1e-5 * _EYE, axis=(-2, -1)))
 
 
 def as_rotations(name: str, Rs: FloatArray, atol: float = 1e-6) -> FloatArray:

@@ -227,3 +227,29 @@ def test_restarts_reach_every_reachable_goal_of_the_limited_arm_from_random_star
     rs = ll.solve_ik_batch(chain, goals, phi0=starts, restarts=5)
     assert measured_success(chain, rs, goals) == 1.0
     assert all(chain.within_limits(p) for p in rs.phi)
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_solve_spd_agrees_with_numpy_over_wide_scales(n):
+    """The closed-form Cholesky of a small J Jᵀ + λ² I against np.linalg.solve: the same x to
+    round-off, over lengths from 10⁻⁵ to 10⁵ and λ from 10⁻⁹ to 10."""
+    from lecture_lib.ik.steps import solve_spd
+    rng = np.random.default_rng(n)
+    for _ in range(500):
+        J = rng.normal(size=(n, 6)) * 10.0 ** rng.uniform(-5, 5)
+        A = J @ J.T + (10.0 ** rng.uniform(-9, 1)) ** 2 * np.eye(n)
+        b = rng.normal(size=n)
+        x, ref = solve_spd(A, b), np.linalg.solve(A, b)
+        assert np.linalg.norm(A @ x - b) <= 1e-12 * (np.linalg.norm(A) * np.linalg.norm(x)
+                                                      + np.linalg.norm(b))
+        assert np.allclose(x, ref, rtol=1e-6 * np.linalg.cond(A), atol=0)
+
+
+def test_solve_spd_falls_back_to_numpy_where_cholesky_cannot_go():
+    from lecture_lib.ik.steps import solve_spd
+    huge = np.diag([1e300, 1e300]) + 9e299 * (1 - np.eye(2))  # entries near the float limit
+    assert np.allclose(solve_spd(huge, np.ones(2)), np.linalg.solve(huge, np.ones(2)))
+    indefinite = np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]])  # a pivot < 0
+    assert np.allclose(solve_spd(indefinite, np.ones(3)), np.linalg.solve(indefinite, np.ones(3)))
+    with pytest.raises(np.linalg.LinAlgError):
+        solve_spd(np.ones((3, 3)), np.ones(3))  # singular: numpy's own error

@@ -47,9 +47,10 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
     history = [(rows, phi, error, angle)]
 
     for k in range(s.max_iter + 1):
-        code = stop_code(chain, s.method, r, J, phi, error, angle, since, beyond, floor,
-                         tol=s.tol, angle_tol=s.angle_tol, patience=s.patience,
-                         last=k == s.max_iter, scale=s.joint_scale)
+        code = np.asarray(stop_code(chain, s.method, r, J, phi, error, angle, since, beyond,
+                                    floor, tol=s.tol, angle_tol=s.angle_tol,
+                                    patience=s.patience, last=k == s.max_iter,
+                                    scale=s.joint_scale))
         stop = code != GO_ON
         if stop.any():  # these goals leave the working set
             status[rows[stop]] = code[stop]

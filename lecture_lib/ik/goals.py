@@ -28,7 +28,6 @@ from .skeleton import Skeleton
 from .steps import norms
 from .stopping import beyond_reach
 
-
 #: A 4x4 frame's last row.
 _LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
 

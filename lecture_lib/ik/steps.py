@@ -162,7 +162,7 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     A = J @ transposed(J)
     if A.ndim == 2:
         A.flat[:: A.shape[0] + 1] += lam2  # J Jᵀ + λ² I
-        return J.T @ solve_spd(A, de)
+        return cast(FloatArray, J.T @ solve_spd(A, de))
     A += lam2[..., None, None] * np.eye(A.shape[-1])
     return matvec(transposed(J), cast(FloatArray, np.linalg.solve(A, de[..., None])[..., 0]))
 
