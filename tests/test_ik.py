@@ -253,3 +253,30 @@ def test_solve_spd_falls_back_to_numpy_where_cholesky_cannot_go():
     assert np.allclose(solve_spd(indefinite, np.ones(3)), np.linalg.solve(indefinite, np.ones(3)))
     with pytest.raises(np.linalg.LinAlgError):
         solve_spd(np.ones((3, 3)), np.ones(3))  # singular: numpy's own error
+
+
+def test_a_descent_creeping_on_a_plateau_is_stalled_soon():
+    """Full-pose goals for the Panda from the default start, restarts=0: the descents that
+    end stalled stop within a few patience windows of their plateau (when any gain of
+    round-off size counted as progress, these 8 crept on for 74 iterations on average; now
+    42)."""
+    panda = ll.robots.panda()
+    frames = panda.end_frame(panda.sample_phi(np.random.default_rng(5), 60))
+    stalled = [r for r in ll.solve_ik_batch(panda, frames, restarts=0) if r.status == "stalled"]
+    assert len(stalled) >= 5
+    assert np.mean([r.iterations for r in stalled]) <= 50
+    for r in stalled:  # and none ended while its error still fell
+        cost = np.hypot(r.errors, 0.5 * ll.ik.settings.length_scale(panda) * r.angle_errors)
+        assert cost[-10:].min() >= cost[:-10].min() * (1 - 1e-3)
+
+
+def test_a_position_still_converging_beside_an_angle_no_pose_can_turn_is_progress():
+    """A SCARA cannot tilt its hand: for a tilted goal frame the angle stays, but the position
+    must still converge before the descent stops (the angle's plateau is not the position's)."""
+    scara = ll.robots.cobra600()
+    tilted = scara.end_frame([0.2, 0.3, 0.1, 0.5])
+    tilted[:3, :3] = tilted[:3, :3] @ ll.rotation((1, 0, 0), 0.3)[:3, :3]
+    r = ll.solve_ik(scara, tilted)
+    assert r.status == "stalled"
+    assert r.error <= 1e-6
+    assert r.angle_error == pytest.approx(0.3, abs=1e-6)

@@ -27,8 +27,16 @@ from .settings import (
     start_poses,
 )
 from .skeleton import Skeleton
-from .steps import ccd_sweep, clamp_step, clip, norms, step_within_limits
-from .stopping import GO_ON, MAX_ITER, STALLED, STATUSES, improved, stop_code
+from .steps import ccd_sweep, clamp_step, into_limits, norms, step_within_limits
+from .stopping import (
+    GO_ON,
+    MAX_ITER,
+    STALLED,
+    STATUSES,
+    improved,
+    progressed,
+    stop_code,
+)
 
 
 def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
@@ -42,7 +50,8 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
     r, J = g.residual(chain, phi)
     error, angle = g.errors(r)
     cost = norms(r)
-    since = np.zeros(B, dtype=int)
+    mark = (cost, error, angle)  # at the last progress
+    since = np.zeros(B, dtype=int)  # steps since
     best_phi, best_r, best_cost = phi.copy(), r.copy(), cost.copy()
     history = [(rows, phi, error, angle)]
 
@@ -58,6 +67,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
             rows, g, phi, r, J = rows[go], g.rows(go), phi[go], r[go], J[go]
             error, angle, since, beyond, floor = (
                 error[go], angle[go], since[go], beyond[go], floor[go])
+            mark = tuple(m[go] for m in mark)
             if rows.size == 0:
                 break
         if s.method == "ccd":
@@ -68,7 +78,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
             de = clamp_step(s.beta * r, s.max_step)
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
                                       s.joint_scale, s.null_motion(phi, de))
-            phi = clip(phi + dphi, chain.lower, chain.upper)
+            phi = into_limits(chain, phi + dphi)
         r, J = g.residual(chain, phi)
         error, angle = g.errors(r)
         cost = norms(r)
@@ -78,7 +88,10 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
         if better.any():
             won = rows[better]
             best_phi[won], best_r[won], best_cost[won] = phi[better], r[better], cost[better]
-        since = np.where(better, 0, since + 1)
+        progress = better & progressed(cost, error, angle, mark)
+        mark = tuple(np.where(progress, now, m) for now, m in zip((cost, error, angle), mark,
+                                                                 strict=True))
+        since = np.where(progress, 0, since + 1)
 
     hist = [np.empty((len(history), B, M)), np.empty((len(history), B)),
             np.empty((len(history), B))]

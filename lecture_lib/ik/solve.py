@@ -31,7 +31,7 @@ from .settings import (
     start_poses,
 )
 from .skeleton import Skeleton
-from .steps import ccd_sweep, clamp_step, clip, norms, step_within_limits
+from .steps import ccd_sweep, clamp_step, into_limits, norms, step_within_limits
 from .stopping import (
     CONVERGED,
     GO_ON,
@@ -39,6 +39,7 @@ from .stopping import (
     STALLED,
     STATUSES,
     improved,
+    progressed,
     stop_code,
 )
 
@@ -50,7 +51,8 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
     error, angle = goal.errors(r)
     cost = float(norms(r))
     phis, errors, angles = [phi], [float(error)], [float(angle)]
-    best, since = (phi, r, cost), 0                       # the best pose so far, and since when
+    best = (phi, r, cost)                                 # the best pose so far
+    mark, since = (cost, error, angle), 0                 # the last progress, and since when
     for k in range(s.max_iter + 1):
         # while (e is too far from g), and not stuck
         status = int(stop_code(chain, s.method, r, J, phi, error, angle, since, beyond, floor,
@@ -67,7 +69,7 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
             z = s.null_motion(phi, de)                        # a second task's z = −k ∇H, or None
             dphi = step_within_limits(s.step, J, de, s.damping_for(de), phi, chain,
                                       s.joint_scale, z)  # ΔΦ = J⁻¹ Δe (+ (I − J⁺J) z)
-            phi = clip(phi + dphi, chain.lower, chain.upper)  # Φ = Φ + ΔΦ, in the limits
+            phi = into_limits(chain, phi + dphi)           # Φ = Φ + ΔΦ, in the limits
         r, J = goal.residual(chain, phi)                  # compute the new e vector (and J)
         error, angle = goal.errors(r)
         cost = float(norms(r))
@@ -76,7 +78,9 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
         angles.append(float(angle))
         since += 1
         if improved(cost, best[2]):
-            best, since = (phi, r, cost), 0
+            best = (phi, r, cost)
+            if progressed(cost, error, angle, mark):
+                mark, since = (cost, error, angle), 0
     phi, r, _ = best
     error, angle = goal.errors(r)
     return IKResult(phi=phi, converged=status == CONVERGED, status=STATUSES[status],

@@ -102,9 +102,12 @@ def solve_spd(A: FloatArray, b: FloatArray) -> FloatArray:
     return cast(FloatArray, np.linalg.solve(A, b))
 
 
-def clip(phi: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
-    """Φ clamped into [lower, upper] (what ``np.clip`` gives, without its call overhead)."""
-    return cast(FloatArray, np.minimum(np.maximum(phi, lower), upper))
+def into_limits(chain: Skeleton, phi: FloatArray) -> FloatArray:
+    """Φ (M,) or (B, M) clamped into the chain's joint limits (what ``np.clip`` gives,
+    without its call overhead); unchanged for a chain without limits."""
+    if not chain.has_limits:
+        return phi
+    return cast(FloatArray, np.minimum(np.maximum(phi, chain.lower), chain.upper))
 
 
 def norms(v: FloatArray) -> FloatArray:

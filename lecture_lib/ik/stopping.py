@@ -28,6 +28,15 @@ GO_ON = -1
 
 #: A new best error must beat the old one by more than this fraction (round-off).
 IMPROVEMENT = 1e-12
+#: Progress, for ``patience``: a new best whose error (all of g − e) is smaller than at the
+#: last progress by more than this fraction, or whose position error or angle has halved
+#: since. A descent that creeps along a plateau (a local minimum, a joint limit) by less
+#: than 0.001 % in ``patience`` steps is stalled: at that pace it would not reach tol in the
+#: iterations it has left. (When any new best reset the count, stalled descents on
+#: full-pose goals for the Panda ran 52 iterations on average, and some to max_iter.) A
+#: position still converging beside an angle no pose can turn (which dominates the error)
+#: halves its error step after step: that is progress too.
+PROGRESS = 1e-5
 #: Φ is stationary when ‖Jᵀ(g − e)‖ <= this × ‖J‖ ‖g − e‖: g − e is (nearly) orthogonal to
 #: every column of J. Far above round-off (about 1e-15), so that the step it is met at does
 #: not depend on the units.
@@ -50,6 +59,15 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
     return np.asarray(error < best * (1.0 - IMPROVEMENT))
 
 
+def progressed(cost: FloatArray | float, error: FloatArray | float, angle: FloatArray | float,
+               mark: tuple[FloatArray | float, ...]) -> NDArray[np.bool_]:
+    """Whether the error ``cost`` (all of g − e) fell below its value at the last progress
+    (``mark``: cost, position error, angle) by more than :data:`PROGRESS`, or the position
+    error or the angle halved since (see :data:`PROGRESS`)."""
+    return np.asarray((cost < mark[0] * (1.0 - PROGRESS)) | (error < 0.5 * mark[1])
+                      | (angle < 0.5 * mark[2]))
+
+
 def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: FloatArray,
               error: FloatArray, angle: FloatArray, since: NDArray[np.int_] | int,
               beyond: NDArray[np.bool_], floor: FloatArray, *, tol: float, angle_tol: float,
@@ -63,8 +81,9 @@ def stop_code(chain: Skeleton, method: str, r: FloatArray, J: FloatArray, phi: F
 
     - ``converged``: ‖g − e‖ <= tol (and, for a full pose, the angle <= angle_tol);
     - ``stalled`` / ``unreachable`` (beyond the shell): Φ is stationary (Jᵀ(g − e) ≈ 0,
-      counting a joint pinned at a limit as still), or ``patience`` steps brought no new
-      best, or an unreachable goal is as close as the shell allows;
+      counting a joint pinned at a limit as still), or ``patience`` steps brought no
+      progress (see :data:`PROGRESS`), or an unreachable goal is as close as the shell
+      allows;
     - ``singular``: "inverse" met cond(J) > 10¹⁰;
     - ``max_iter``: ``last`` is set and nothing else applies.
 
