@@ -50,7 +50,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
     r, J = g.residual(chain, phi)
     error, angle = g.errors(r)
     cost = norms(r)
-    mark = (cost, error, angle)  # at the last progress
+    mark: tuple[FloatArray, ...] = (cost, error, angle)  # at the last progress
     since = np.zeros(B, dtype=int)  # steps since
     best_phi, best_r, best_cost = phi.copy(), r.copy(), cost.copy()
     history = [(rows, phi, error, angle)]
