@@ -153,7 +153,9 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
         Δe is clamped to this length (Buss 2004), so a far goal does not cause a wild step.
         Default: 0.25 × the chain's reach.
     patience : int
-        Stop (``"stalled"`` or ``"unreachable"``) after this many steps without a new best.
+        Stop (``"stalled"`` or ``"unreachable"``) after this many steps without progress:
+        the error falling by more than 0.001 %, or the position error or the angle halving
+        (:data:`~lecture_lib.ik.stopping.PROGRESS`).
     restarts : int
         When a descent ends ``"stalled"`` or ``"max_iter"``, try again up to this many times
         from random poses within the joint limits (each try has ``max_iter`` iterations);
