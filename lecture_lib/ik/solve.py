@@ -146,7 +146,7 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
         At most this many iterations.
     damping : float, optional
         A fixed λ for "dls" (Buss 2004). Default: adaptive, λ² = ½|Δe|² + λ₀² with
-        λ₀ = 10⁻⁶ × the chain's reach (Sugihara 2011; see
+        λ₀ = 10⁻⁵ × the chain's reach (Sugihara 2011; see
         :func:`~lecture_lib.ik.steps.adaptive_damping`): strong damping far from the goal
         and near singular poses, almost none in the last steps.
     max_step : float, optional
@@ -193,7 +193,7 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
     then forward kinematics gives the new e.
 
     Every default with units comes from the chain's own length L (its reach), so a robot
-    given in millimetres behaves as in metres: ``max_step`` = L/4, λ₀ = 10⁻⁶ L, a slider's
+    given in millimetres behaves as in metres: ``max_step`` = L/4, λ₀ = 10⁻⁵ L, a slider's
     column of J is measured per L of travel, and a full pose's orientation rows are scaled
     by L/2 (a radian weighs as much as the arc it sweeps at half the reach), so neither
     part of e dominates.

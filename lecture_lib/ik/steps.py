@@ -25,8 +25,10 @@ TINY = 1e-300
 #: λ₀ of the adaptive damping (:func:`adaptive_damping`), per unit of the chain's length: it
 #: keeps J Jᵀ + λ² I solvable as Δe → 0 and damps nothing else. (At 10⁻³, as large as the
 #: last steps' Δe, it slowed a goal near the base of a two-link arm, where J's smaller σ is
-#: |e|, to 1 % of the error per step, 200 iterations and every restart.)
-LAMBDA0 = 1e-6
+#: |e|, to 1 % of the error per step, 200 iterations and every restart. At 10⁻⁶, λ₀² is
+#: 10⁻¹² of J Jᵀ, near round-off: a robot in millimetres then took other steps than in
+#: metres on rare goals.)
+LAMBDA0 = 1e-5
 
 #: A joint this close to a limit (radians, or the chain's length unit for a slider) is at it.
 AT_LIMIT = 1e-12
