@@ -173,7 +173,7 @@ def as_goal(chain: Skeleton, goal: object, weight: float, batch: bool,
 
 def _near(name: str, position: FloatArray) -> FloatArray:
     """Goal positions whose squares cannot overflow (each coordinate at most LARGEST)."""
-    if np.any(np.abs(position) > LARGEST):
+    if position.size and np.abs(position).max() > LARGEST:
         raise ValueError(f"{name} must have coordinates of at most {LARGEST:g} in size (the "
                          f"squares of its distances would overflow), got {position.tolist()}")
     return position

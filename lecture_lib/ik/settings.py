@@ -161,7 +161,7 @@ def start_poses(chain: Skeleton, phi0: object, B: int | None) -> FloatArray:
     else:
         phi = chain.check_phi(phi0, "phi0")  # type: ignore[arg-type]
     outside = (phi < chain.lower) | (phi > chain.upper)
-    if np.any(outside):
+    if outside.any():
         where = np.argwhere(outside)[0]
         i, value = where[-1], phi[tuple(where)]
         raise ValueError(

@@ -57,22 +57,26 @@ def sum_of_squares(A: FloatArray) -> FloatArray:
     return cast(FloatArray, np.vdot(A, A) if A.ndim == 2 else np.einsum("...nm,...nm->...", A, A))
 
 
-def solve_spd(A: FloatArray, b: FloatArray) -> FloatArray:
-    """x with A x = b, for one symmetric positive definite A (N, N) and b (N,).
+def solve_spd(A: FloatArray, b: FloatArray, shift: float = 0.0) -> FloatArray:
+    """x with (A + shift I) x = b, for one symmetric positive definite A + shift I (N, N)
+    and b (N,).
 
-    For N = 2 or 3 (a position goal's J Jᵀ + λ² I) by Cholesky, A = L Lᵀ, on plain
+    For N = 2 or 3 (a position goal's J Jᵀ + λ² I) by Cholesky, A + shift I = L Lᵀ, on plain
     numbers: for so small a matrix ``np.linalg.solve`` spends far longer in its call than in
-    its arithmetic. A pivot that is not positive and finite (A not safely positive definite,
-    or its entries so large that they overflow) falls back to ``np.linalg.solve``.
+    its arithmetic. A pivot that is not positive and finite (the matrix not safely positive
+    definite, or its entries so large that they overflow) falls back to ``np.linalg.solve``.
 
     Examples
     --------
     >>> solve_spd(np.array([[4.0, 2.0], [2.0, 3.0]]), np.array([2.0, 1.0]))
     array([0.5, 0. ])
+    >>> solve_spd(np.array([[3.0, 2.0], [2.0, 2.0]]), np.array([2.0, 1.0]), shift=1.0)
+    array([0.5, 0. ])
     """
     n = b.shape[0]
     if n == 2:
         (a00, a01), (_, a11) = A.tolist()
+        a00, a11 = a00 + shift, a11 + shift
         l00 = math.sqrt(a00) if a00 > 0.0 else 0.0
         l10 = a01 / l00 if 0.0 < l00 < math.inf else math.nan
         d11 = a11 - l10 * l10
@@ -85,6 +89,7 @@ def solve_spd(A: FloatArray, b: FloatArray) -> FloatArray:
             return np.array([(z0 - l10 * x1) / l00, x1])  # Lᵀ x = z
     elif n == 3:
         (a00, a01, a02), (_, a11, a12), (_, _, a22) = A.tolist()
+        a00, a11, a22 = a00 + shift, a11 + shift, a22 + shift
         l00 = math.sqrt(a00) if a00 > 0.0 else 0.0
         if 0.0 < l00 < math.inf:
             l10, l20 = a01 / l00, a02 / l00
@@ -101,6 +106,8 @@ def solve_spd(A: FloatArray, b: FloatArray) -> FloatArray:
                 x2 = z2 / l22
                 x1 = (z1 - l21 * x2) / l11
                 return np.array([(z0 - l10 * x1 - l20 * x2) / l00, x1, x2])  # Lᵀ x = z
+    if shift:
+        A = A + shift * np.eye(n)
     return cast(FloatArray, np.linalg.solve(A, b))
 
 
@@ -163,11 +170,11 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     >>> bool(np.allclose(step_dls(J, np.array([1.0, 0.0]), 1e-9), [0.5, -1.0]))
     True
     """
+    if J.ndim == 2:
+        lam = float(damping)
+        return cast(FloatArray, J.T @ solve_spd(J @ J.T, de, shift=lam * lam))  # J Jᵀ + λ² I
     lam2 = np.square(damping)
     A = J @ transposed(J)
-    if A.ndim == 2:
-        A.flat[:: A.shape[0] + 1] += lam2  # J Jᵀ + λ² I
-        return cast(FloatArray, J.T @ solve_spd(A, de))
     A += lam2[..., None, None] * np.eye(A.shape[-1])
     return matvec(transposed(J), cast(FloatArray, np.linalg.solve(A, de[..., None])[..., 0]))
 
@@ -185,13 +192,15 @@ def clamp_step(de: FloatArray, max_step: float) -> FloatArray:
     return de * np.minimum(1.0, max_step / np.maximum(length, TINY))[..., None]
 
 
-def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray:
+def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray | float:
     """Sugihara's λ = √(½‖Δe‖² + λ₀²): strong damping far from the goal and near singular
     poses, fading to λ₀ as Δe shrinks, so the last steps are (almost) Gauss-Newton steps.
 
     DLS never steps further than ‖ΔΦ‖ ≤ ‖Δe‖/(2λ), and this λ ≥ ‖Δe‖/√2, so a hinge chain
     turns by at most 1/√2 ≈ 0.71 rad in one step, however singular J is.
     """
+    if de.ndim == 1:
+        return math.sqrt(0.5 * float(de @ de) + lam0 * lam0)
     return cast(FloatArray, np.sqrt(0.5 * dot(de, de) + lam0 * lam0))
 
 
