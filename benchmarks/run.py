@@ -6,7 +6,9 @@
 Every figure is measured here, now: the peers that are installed are timed on the same
 goals in the same process; a peer that is missing is reported as missing. Success is
 measured, not taken from a solver's flag: ``|FK(phi) - goal| <= 1e-6`` with ``phi`` inside
-the joint limits. Ratios read "peer time / our time" (above 1: we are faster).
+the joint limits. Ratios read "peer time / our time" (above 1: we are faster). One goal at
+a time, every solver takes each goal in turn (ours, then each peer), so the slow spells of a
+shared machine fall on all of them alike.
 """
 
 from __future__ import annotations
@@ -63,15 +65,18 @@ def fmt(seconds):
     return f"{seconds * 1e6:.1f} µs" if seconds < 1e-3 else f"{seconds * 1e3:.2f} ms"
 
 
-def time_each(solve, goals, starts):
-    times, phis, iters = [], [], []
+def time_side_by_side(solvers, goals, starts):
+    """Each goal solved by every solver in turn, so that the machine's slow spells (it is
+    shared) fall on all of them alike: per solver, (times, poses, iterations)."""
+    out = [([], [], []) for _ in solvers]
     for g, q0 in zip(goals, starts, strict=True):
-        t = time.perf_counter()
-        phi, n = solve(g, q0)
-        times.append(time.perf_counter() - t)
-        phis.append(phi)
-        iters.append(n)
-    return times, np.array(phis), iters
+        for solve, (times, phis, iters) in zip(solvers, out, strict=True):
+            t = time.perf_counter()
+            phi, n = solve(g, q0)
+            times.append(time.perf_counter() - t)
+            phis.append(phi)
+            iters.append(n)
+    return [(times, np.array(phis), iters) for times, phis, iters in out]
 
 
 def ours(chain, method="dls", restarts=0):
@@ -166,7 +171,7 @@ def single_solves(n_goals):
         randoms = chain.sample_phi(np.random.default_rng(2), n_goals)
         for start_name, starts in (("fixed start", fixed), ("random starts", randoms)):
             header(f"{name}, {n_goals} reachable goals, {start_name}")
-            rows = []
+            present = []
             for label, solver in [
                 ("lecture_lib solve_ik (dls)", ours(chain)),
                 ("lecture_lib solve_ik (dls, restarts=5)", ours(chain, restarts=5)),
@@ -176,9 +181,11 @@ def single_solves(n_goals):
             ]:
                 if solver is None:
                     print(f"  {label:<34} missing (pip install -e '.[bench]')")
-                    continue
-                times, phis, iters = time_each(solver, goals, starts)
-                rows.append(Row(label, times, measured_ok(chain, phis, goals), iters))
+                else:
+                    present.append((label, solver))
+            timed = time_side_by_side([solver for _, solver in present], goals, starts)
+            rows = [Row(label, times, measured_ok(chain, phis, goals), iters)
+                    for (label, _), (times, phis, iters) in zip(present, timed, strict=True)]
             for row in rows:
                 print(row.line(ref=rows[0] if row is not rows[0] else None))
             summary[(name, start_name)] = rows
@@ -213,8 +220,8 @@ def pose_solves(n_goals, batch_size):
                 peers.append((label, _rtb_pose(method)))
         else:
             print("  robotics-toolbox missing (pip install -e '.[bench]')")
-        for label, solver in peers:
-            times, found, iters = time_each(solver, frames, start)
+        timed = time_side_by_side([solver for _, solver in peers], frames, start)
+        for (label, _), (times, found, iters) in zip(peers, timed, strict=True):
             row = Row(label, times, pose_ok(chain, found, frames), iters)
             rows.append(row)
             print(row.line(ref=rows[0] if row is not rows[0] else None))
