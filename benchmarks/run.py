@@ -7,8 +7,8 @@ Every figure is measured here, now: the peers that are installed are timed on th
 goals in the same process; a peer that is missing is reported as missing. Success is
 measured, not taken from a solver's flag: ``|FK(phi) - goal| <= 1e-6`` with ``phi`` inside
 the joint limits. Ratios read "peer time / our time" (above 1: we are faster). One goal at
-a time, every solver takes each goal in turn (ours, then each peer), so the slow spells of a
-shared machine fall on all of them alike.
+a time, every solver takes each block of 10 goals in turn (ours, then each peer), so the slow
+spells of a shared machine fall on all of them alike.
 """
 
 from __future__ import annotations
@@ -65,17 +65,21 @@ def fmt(seconds):
     return f"{seconds * 1e6:.1f} µs" if seconds < 1e-3 else f"{seconds * 1e3:.2f} ms"
 
 
-def time_side_by_side(solvers, goals, starts):
-    """Each goal solved by every solver in turn, so that the machine's slow spells (it is
-    shared) fall on all of them alike: per solver, (times, poses, iterations)."""
+def time_side_by_side(solvers, goals, starts, block=10):
+    """Every solver takes each ``block`` of goals in turn, so that the machine's slow spells
+    (it is shared) fall on all of them alike, while each solver's caches stay warm within a
+    block (one goal each in turn made the C++ peer's 20 µs solves take 40-120 µs): per
+    solver, (times, poses, iterations)."""
     out = [([], [], []) for _ in solvers]
-    for g, q0 in zip(goals, starts, strict=True):
+    for first in range(0, len(goals), block):
         for solve, (times, phis, iters) in zip(solvers, out, strict=True):
-            t = time.perf_counter()
-            phi, n = solve(g, q0)
-            times.append(time.perf_counter() - t)
-            phis.append(phi)
-            iters.append(n)
+            for g, q0 in zip(goals[first:first + block], starts[first:first + block],
+                             strict=True):
+                t = time.perf_counter()
+                phi, n = solve(g, q0)
+                times.append(time.perf_counter() - t)
+                phis.append(phi)
+                iters.append(n)
     return [(times, np.array(phis), iters) for times, phis, iters in out]
 
 
