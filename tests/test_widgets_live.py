@@ -124,14 +124,22 @@ def test_changed_limits_fall_back_to_one_full_draw():
     assert blitter.refresh() == "blit" and (blitter.blits, blitter.full_draws) == (2, 2)
 
 
-def test_a_lone_move_on_an_idle_web_canvas_is_sent_at_once(ipympl_backend):
+def fk_on_a_web_canvas(record_events=True, image="image"):
+    """fk_demo on an ipympl canvas with the browser stubbed out, its first request answered:
+    (demo, canvas, blitter, sent), ``sent`` listing what the kernel sends: each event's
+    kind (if ``record_events``), and per image "image" (``image="mode"``: its image mode)."""
     demo = widgets.fk_demo()
-    canvas, blitter = demo.fig.canvas, demo.blitter
-    events = []
-    canvas.send_event = lambda kind, **kw: events.append(kind)
-    canvas.send_binary = lambda data: events.append("image")
+    canvas, sent = demo.fig.canvas, []
+    canvas.send_event = lambda kind, **kw: sent.append(kind) if record_events else None
+    canvas.send_binary = lambda data: sent.append(
+        canvas._current_image_mode if image == "mode" else "image")
     canvas.syncing_data_url = False
-    canvas.handle_event({"type": "draw"})
+    canvas.handle_event({"type": "draw"})  # the browser's first request: a full draw
+    return demo, canvas, demo.blitter, sent
+
+
+def test_a_lone_move_on_an_idle_web_canvas_is_sent_at_once(ipympl_backend):
+    demo, _, blitter, events = fk_on_a_web_canvas()
     blitter.direct_gap = 0.0  # as if the last frame went out long ago
     demo.set(phi1=0.1)
     assert events[-1] == "image" and "draw" not in events and blitter.blits == 1
@@ -141,16 +149,10 @@ def test_a_lone_move_on_an_idle_web_canvas_is_sent_at_once(ipympl_backend):
 
 
 def test_a_web_canvas_draws_when_the_browser_asks_and_only_then(ipympl_backend):
-    demo = widgets.fk_demo()
-    canvas, blitter = demo.fig.canvas, demo.blitter
+    demo, canvas, blitter, events = fk_on_a_web_canvas()
     assert isinstance(canvas, Canvas) and blitter is not None
     blitter.direct_gap = float("inf")  # moves in quick succession: the browser asks
-    events = []
-    canvas.send_event = lambda kind, **kw: events.append(kind)
-    canvas.send_binary = lambda data: events.append("image")
-    canvas.syncing_data_url = False
-    canvas.handle_event({"type": "draw"})  # the browser's first request: a full draw
-    assert blitter.full_draws == 1 and events[-1] == "image"
+    assert blitter.full_draws == 1 and events[-1] == "image"  # the first request's draw
     n = len(events)
     demo.set(phi1=0.1)
     demo.set(phi1=0.2)  # two moves before the browser asks: it is asked once ...
@@ -349,13 +351,7 @@ def test_the_descent_scrubber_spans_the_iterations_so_play_has_no_dead_frames():
 
 
 def test_a_full_frame_follows_a_burst(ipympl_backend):
-    demo = widgets.fk_demo()
-    canvas, blitter = demo.fig.canvas, demo.blitter
-    modes = []
-    canvas.send_event = lambda kind, **kw: None
-    canvas.send_binary = lambda data: modes.append(canvas._current_image_mode)
-    canvas.syncing_data_url = False
-    canvas.handle_event({"type": "draw"})
+    demo, canvas, blitter, modes = fk_on_a_web_canvas(record_events=False, image="mode")
     canvas.draw_idle = lambda: canvas.handle_event({"type": "draw"})  # the browser asks
     canvas._image_mode = "diff"
     demo.set(phi1=0.1)
@@ -371,13 +367,7 @@ def test_a_full_frame_follows_a_burst(ipympl_backend):
 
 def test_a_lone_frame_is_not_followed_by_a_full_frame(ipympl_backend):
     # single key presses, each after the last frame has been shown: one frame each
-    demo = widgets.fk_demo()
-    canvas, blitter = demo.fig.canvas, demo.blitter
-    modes = []
-    canvas.send_event = lambda kind, **kw: None
-    canvas.send_binary = lambda data: modes.append(canvas._current_image_mode)
-    canvas.syncing_data_url = False
-    canvas.handle_event({"type": "draw"})
+    demo, canvas, blitter, modes = fk_on_a_web_canvas(record_events=False, image="mode")
     canvas._image_mode = "diff"
     for phi in (0.1, 0.2, 0.3):
         blitter._last_frame -= 1.0
@@ -391,13 +381,7 @@ def test_a_move_while_the_browser_is_asked_goes_out_once(ipympl_backend):
     # the browser has been asked for a frame (here by the full frame after a burst): a
     # move now is not sent at once, where the answer would follow it at once and could
     # replace it (an empty difference) before it loaded; the answer has the move, in full
-    demo = widgets.fk_demo()
-    canvas, blitter = demo.fig.canvas, demo.blitter
-    events = []
-    canvas.send_event = lambda kind, **kw: events.append(kind)
-    canvas.send_binary = lambda data: events.append(canvas._current_image_mode)
-    canvas.syncing_data_url = False
-    canvas.handle_event({"type": "draw"})
+    demo, canvas, blitter, events = fk_on_a_web_canvas(image="mode")
     canvas._image_mode = "diff"
     blitter._burst, blitter._last_frame = True, blitter._last_frame - 1.0
     blitter._last_sent -= 1.0
