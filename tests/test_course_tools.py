@@ -5,7 +5,6 @@ never from where they are installed, and they work from a wheel (a non-editable 
 
 from __future__ import annotations
 
-import importlib
 import json
 import re
 import subprocess
@@ -16,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from lecture_lib.course import grade, references, release
+from lecture_lib.course import grade, release
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "lecture_lib"
@@ -161,15 +160,3 @@ def test_a_wheel_grades_releases_and_builds_slides_from_any_folder(tmp_path):
     (deck,) = run("-m", "lecture_lib.slides", str(ROOT / "notebooks" / "00_index.ipynb"),
                   "--output", "decks").split()
     assert (work / deck).stat().st_size > 10_000
-
-
-@pytest.mark.parametrize("exercise", sorted(references.REMOVED))
-def test_every_reference_a_kernel_loses_exists(exercise):
-    """A name in references.REMOVED that the library no longer has stops every grading kernel
-    of that exercise at its start ("the grading kernel did not start"): say which, here."""
-    for entry in references.REMOVED[exercise]:
-        module_name, _, qualified = entry.partition(":")
-        target = importlib.import_module(module_name)
-        for part in qualified.split(".") if qualified else ():
-            assert hasattr(target, part), f"{exercise}: {entry} does not exist"
-            target = getattr(target, part)

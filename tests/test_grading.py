@@ -672,6 +672,37 @@ print(arm.end_effector([0.0, 0.0]))  # what the exercise needs stays
     assert proc.stdout.strip() == "[2. 0.]"
 
 
+def test_the_full_pose_kernel_keeps_no_pass_that_hands_out_the_world_axes():
+    """Chain.kinematics and joint_axes are gone while 06_full_pose is graded; the pass behind
+    them (whose axes are the orientation rows) goes too, while world_matrices, the
+    lecture's construction the task is built from, stays."""
+    import subprocess
+    import sys
+    code = """
+import numpy as np
+import lecture_lib as ll
+from lecture_lib.course.references import remove_references
+panda, arm = ll.robots.panda(), ll.planar_arm([1.0, 1.0])
+remove_references("06_full_pose")
+for f in (lambda: panda._pass(np.zeros(7)), lambda: panda._kinematics_one(np.zeros(7)),
+          lambda: panda._kinematics_batch(np.zeros((2, 7))), lambda: arm._pass(np.zeros(2))):
+    try:
+        f()
+    except RuntimeError as exc:
+        assert "not available while this exercise is graded" in str(exc), exc
+    else:
+        raise SystemExit("a forward-kinematics pass still works")
+print(panda.world_matrices(np.zeros(7)).shape)
+"""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    assert proc.stdout.strip() == "(7, 4, 4)"
+    src = ("def orientation_rows(chain, phi):\n"
+           "    return (chain._pass(phi).axes * chain.is_hinge[:, None]).T\n")
+    assert flagged_calls("orientation_rows", [src]) == ["_pass"]
+
+
 def test_the_static_check_names_the_library_calls():
     src = ("def jacobian_2d(phi, lengths):\n"
            "    return getattr(ll, 'planar_arm')(lengths).jacobian(phi)\n")

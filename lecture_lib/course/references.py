@@ -47,7 +47,10 @@ REMOVED: Mapping[str, tuple[str, ...]] = {
     "06_full_pose": ("lecture_lib.ik", "lecture_lib.tree", "lecture_lib.transforms:rotation_vector",
                      "lecture_lib.transforms:_rotation_vector_one",
                      "lecture_lib.chain:Chain.kinematics", "lecture_lib.chain:Chain.joint_axes",
-                     *_CHAIN_JACOBIAN),
+                     # the forward-kinematics pass behind kinematics: its axes are the rows
+                     "lecture_lib.chain:Chain._pass", "lecture_lib.chain:Chain._kinematics_one",
+                     "lecture_lib.chain:Chain._kinematics_batch",
+                     "lecture_lib.chain:PlanarArm._pass", *_CHAIN_JACOBIAN),
     "07_beyond_inverse": ("lecture_lib.ik",),
     "08_null_space": ("lecture_lib.ik", "lecture_lib.tree"),
 }
@@ -76,7 +79,8 @@ FLAGGED: Mapping[str, frozenset[str]] = {
     "singular_angle": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
                                  "jacobian_at", "numerical_jacobian"}),
     "orientation_rows": frozenset({"jacobian", "fk_and_jacobian", "frame_and_jacobian",
-                                   "jacobian_at", "joint_axes", "kinematics"}),
+                                   "jacobian_at", "joint_axes", "kinematics", "_pass",
+                                   "_kinematics_one", "_kinematics_batch"}),
     "orientation_error": frozenset({"rotation_vector", "_rotation_vector_one", "solve_ik",
                                     "solve_ik_batch"}),
     "transpose_step": frozenset({"step_transpose", "solve_ik", "solve_ik_batch"}),
