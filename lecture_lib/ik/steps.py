@@ -199,9 +199,8 @@ def adaptive_damping(de: FloatArray, lam0: float) -> FloatArray | float:
     DLS never steps further than ‖ΔΦ‖ ≤ ‖Δe‖/(2λ), and this λ ≥ ‖Δe‖/√2, so a hinge chain
     turns by at most 1/√2 ≈ 0.71 rad in one step, however singular J is.
     """
-    if de.ndim == 1:
-        return math.sqrt(0.5 * float(de @ de) + lam0 * lam0)
-    return cast(FloatArray, np.sqrt(0.5 * dot(de, de) + lam0 * lam0))
+    lam2 = 0.5 * dot(de, de) + lam0 * lam0
+    return math.sqrt(lam2) if de.ndim == 1 else cast(FloatArray, np.sqrt(lam2))  # one goal: a float
 
 
 def pinned_joints(phi: FloatArray, dphi: FloatArray, lower: FloatArray,
