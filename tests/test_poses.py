@@ -381,6 +381,8 @@ def test_solve_ik_and_solve_ik_batch_agree_on_frames(make):
         assert abs(r.iterations - rs.iterations[b]) <= r.restarts
         np.testing.assert_allclose(r.phi, rs.phi[b], rtol=0, atol=1e-9)
         assert r.angle_error == pytest.approx(rs.angle_error[b], abs=1e-12)
+        np.testing.assert_allclose(rs.goals[b], T, rtol=0, atol=1e-12)  # as given
+        np.testing.assert_allclose(rs[b].goal, r.goal, rtol=0, atol=1e-12)
         if r.iterations == rs.iterations[b]:
             np.testing.assert_allclose(r.angle_errors, rs[b].angle_errors, rtol=0, atol=1e-9)
             np.testing.assert_allclose(r.phis, rs[b].phis, rtol=0, atol=1e-9)

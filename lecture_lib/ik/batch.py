@@ -2,7 +2,8 @@
 
 The same step rules, stopping rule and best-so-far tracking, on arrays with one row per
 goal. The working arrays hold only the goals still iterating; when some stop, their rows
-leave the working set, and their history is carried forward unchanged.
+leave the working set; the history is logged pass by pass (see
+:class:`~lecture_lib.ik.results.Log`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from ..tree import Tree
 from .fabrik import fabrik_pass
 from .goals import Goal, as_goal
 from .nullspace import Gradient
-from .results import Attempt, IKBatchResult
+from .results import Attempt, IKBatchResult, Log
 from .settings import (
     RESTARTS,
     Settings,
@@ -42,7 +43,7 @@ from .stopping import (
 def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
                   s: Settings) -> IKBatchResult:
     """One descent per goal, B goals from phi0s (B, M)."""
-    B, M = phi0s.shape
+    B = phi0s.shape[0]
     status = np.full(B, MAX_ITER)
     iterations = np.zeros(B, dtype=int)
     rows, g, phi = np.arange(B), goal, phi0s.copy()
@@ -93,20 +94,15 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
                                                                  strict=True))
         since = np.where(progress, 0, since + 1)
 
-    hist = [np.empty((len(history), B, M)), np.empty((len(history), B)),
-            np.empty((len(history), B))]
-    for k, (rows_k, *values) in enumerate(history):  # carry every goal's last pose forward
-        for h, v in zip(hist, values, strict=True):
-            if k:
-                h[k] = h[k - 1]
-            h[k, rows_k] = v
+    goal_k, phi_k, error_k, angle_k = zip(*history, strict=True)  # pass by pass
+    log = Log(np.concatenate(goal_k), np.concatenate(phi_k), np.concatenate(error_k),
+              np.concatenate(angle_k) if goal.is_pose else None)
     best_error, best_angle = goal.errors(best_r)
     return IKBatchResult(
         phi=best_phi, status=status, iterations=iterations, error=best_error,
         angle_error=best_angle if goal.is_pose else None, e=goal.e(best_r),
-        goals=np.array([goal.frame(b) for b in range(B)]), method=s.method,
-        attempt=Attempt(np.arange(B), hist[0], hist[1], hist[2] if goal.is_pose else None,
-                        iterations.copy()))
+        goals=goal.frame(), method=s.method,
+        attempt=Attempt(np.arange(B), log, np.arange(B)))
 
 
 def with_restarts_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,

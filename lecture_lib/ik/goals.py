@@ -123,14 +123,15 @@ class Goal:
         rotation = None if self.rotation is None else self.rotation[index]
         return Goal(self.position[index], rotation, self.weight, self.weights, self.stacked)
 
-    def frame(self, b: int | None = None) -> FloatArray:
-        """Goal b (or the only goal) as given: a position (N,) or a 4x4 frame."""
-        position = self.position if b is None else self.position[b]
+    def frame(self) -> FloatArray:
+        """The goal as given: a position (N,) or a 4x4 frame; for a batch, every goal,
+        (B, N) or (B, 4, 4)."""
         if self.rotation is None:
-            return cast(FloatArray, position.copy())
-        T = np.eye(4)
-        T[:3, :3] = self.rotation if b is None else self.rotation[b]
-        T[: position.shape[-1], 3] = position
+            return cast(FloatArray, self.position.copy())
+        T = np.zeros((*self.rotation.shape[:-2], 4, 4))
+        T[..., :3, :3] = self.rotation
+        T[..., : self.position.shape[-1], 3] = self.position
+        T[..., 3, 3] = 1.0
         return T
 
 

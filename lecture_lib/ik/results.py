@@ -88,16 +88,38 @@ def _cost(r: IKResult) -> tuple[bool, float, float]:
     return (not r.converged, r.error, r.angle_error or 0.0)
 
 
+class Log:
+    """One batched descent's history as it ran: pass after pass, the goals still iterating
+    (``goal``, indices into the descent's goals) with their poses and errors, (T,), (T, M),
+    (T,) and (T,) (None for position goals), T being the descent's steps plus one per goal.
+
+    A goal is logged in every pass from the first until it stops, so its history is its
+    entries in order; they are gathered when first asked for, not copied pass by pass.
+    """
+
+    def __init__(self, goal: NDArray[np.intp], phis: FloatArray, errors: FloatArray,
+                 angle_errors: FloatArray | None):
+        self.goal, self.phis, self.errors, self.angle_errors = goal, phis, errors, angle_errors
+        self._order: NDArray[np.intp] | None = None
+        self._start: NDArray[np.intp] | None = None
+
+    def entries(self, d: int) -> NDArray[np.intp]:
+        """Where goal ``d``'s history lies in the log, in order."""
+        if self._order is None or self._start is None:
+            self._order = np.argsort(self.goal, kind="stable")
+            counts = np.bincount(self.goal)
+            self._start = np.concatenate([[0], np.cumsum(counts)])
+        return self._order[self._start[d]: self._start[d + 1]]
+
+
 @dataclass
 class Attempt:
-    """One batched descent's history: the goals it ran (``rows``), every pose and error
-    (K, b, M) and (K, b), and how many steps each goal took (b,)."""
+    """One batched descent's part in a result: the result's goals it ran (``rows``,
+    sorted), and which of the descent's goals each was (``ids``) in its ``log``."""
 
     rows: NDArray[np.intp]
-    phis: FloatArray
-    errors: FloatArray
-    angle_errors: FloatArray | None
-    steps: NDArray[np.int_]
+    log: Log
+    ids: NDArray[np.intp]
 
 
 class IKBatchResult(Sequence[IKResult]):
@@ -139,10 +161,11 @@ class IKBatchResult(Sequence[IKResult]):
         for a in self._attempts:
             j = int(np.searchsorted(a.rows, b))
             if j < a.rows.size and a.rows[j] == b:
-                phis.append(a.phis[: a.steps[j] + 1, j])
-                errors.append(a.errors[: a.steps[j] + 1, j])
-                if a.angle_errors is not None:
-                    angles.append(a.angle_errors[: a.steps[j] + 1, j])
+                at = a.log.entries(int(a.ids[j]))
+                phis.append(a.log.phis[at])
+                errors.append(a.log.errors[at])
+                if a.log.angle_errors is not None:
+                    angles.append(a.log.angle_errors[at])
         return (np.concatenate(phis), np.concatenate(errors),
                 np.concatenate(angles) if angles else None)
 
@@ -171,9 +194,8 @@ class IKBatchResult(Sequence[IKResult]):
             phi=self.phi[index], status=self._codes[index], iterations=self.iterations[index],
             error=self.error[index], e=self.e[index], goals=self.goals[index],
             angle_error=None if self.angle_error is None else self.angle_error[index],
-            method=self.method, attempt=Attempt(
-                np.arange(index.size), a.phis[:, index], a.errors[:, index],
-                None if a.angle_errors is None else a.angle_errors[:, index], a.steps[index]))
+            method=self.method,
+            attempt=Attempt(np.arange(index.size), a.log, a.ids[index]))
 
     def merge_restart(self, rows: NDArray[np.intp], attempt: IKBatchResult, k: int) -> None:
         """Fold restart ``k`` of the goals ``rows`` in: the better pose wins; the jump to
@@ -186,9 +208,8 @@ class IKBatchResult(Sequence[IKResult]):
         self.error[won], self._codes[won] = attempt.error[take], attempt._codes[take]
         if self.angle_error is not None and attempt.angle_error is not None:
             self.angle_error[won] = attempt.angle_error[take]
-        history = attempt._attempts[0]
-        self._attempts.append(Attempt(rows, history.phis, history.errors,
-                                      history.angle_errors, history.steps))
+        (a,) = attempt._attempts
+        self._attempts.append(Attempt(rows, a.log, a.ids))
 
     @property
     def success_rate(self) -> float:
