@@ -461,14 +461,17 @@ class Chain:
         return self._kinematics_one(phi) if phi.ndim == 1 else self._kinematics_batch(phi)
 
     def _columns(self, k: Kinematics) -> FloatArray:
-        """(..., 3, M): hinge column a'_i x (e - r'_i), slider column a'_i."""
+        """(..., 3, M): hinge column a'_i x (e - r'_i), slider column a'_i; row by row,
+        (a x d)_x = a_y d_z - a_z d_y and its cyclic shifts, for every joint at once."""
         d = k.e[..., None, :] - k.pivots
-        a2, d2 = np.concatenate([k.axes, k.axes], -1), np.concatenate([d, d], -1)
-        J = a2[..., 1:4] * d2[..., 2:5]  # a x d, each component from the next two
-        J -= a2[..., 2:5] * d2[..., 1:4]
+        a = k.axes
+        J = np.empty((*d.shape[:-2], 3, d.shape[-2]))
+        for row, (p, q) in enumerate(((1, 2), (2, 0), (0, 1))):
+            np.multiply(a[..., p], d[..., q], out=J[..., row, :])
+            J[..., row, :] -= a[..., q] * d[..., p]
         if self._has_slider:
-            J[..., ~self._is_hinge, :] = k.axes[..., ~self._is_hinge, :]
-        return cast(FloatArray, np.swapaxes(J, -1, -2))
+            J[..., ~self._is_hinge] = np.swapaxes(a, -1, -2)[..., ~self._is_hinge]
+        return J
 
     # --- public -----------------------------------------------------------------------------
     def kinematics(self, phi: ArrayLike) -> Kinematics:

@@ -245,6 +245,25 @@ def test_solve_spd_agrees_with_numpy_over_wide_scales(n):
         assert np.allclose(x, ref, rtol=1e-6 * np.linalg.cond(A), atol=0)
 
 
+@pytest.mark.parametrize("per_goal", [False, True])
+def test_dls_step_of_a_batch_is_the_singular_value_formula(per_goal):
+    """ΔΦ = Jᵀ (J Jᵀ + λ² I)⁻¹ Δe for a batch (λ one number, or one per goal) against its
+    SVD form Σ σᵢ/(σᵢ² + λ²) vᵢ uᵢᵀ Δe, goal by goal, for position and full-pose J."""
+    from lecture_lib.ik.steps import step_dls
+    rng = np.random.default_rng(7)
+    for n in (2, 3, 6):
+        J, de = rng.normal(size=(20, n, 7)), rng.normal(size=(20, n))
+        lam = rng.uniform(1e-3, 1.0, 20) if per_goal else 0.3
+        dphi = step_dls(J, de, lam)
+        for b in range(20):
+            U, sigma, Vt = np.linalg.svd(J[b], full_matrices=False)
+            lb = lam[b] if per_goal else lam
+            expected = Vt.T @ (sigma / (sigma**2 + lb**2) * (U.T @ de[b]))
+            np.testing.assert_allclose(dphi[b], expected, rtol=1e-10, atol=1e-12)
+            np.testing.assert_allclose(step_dls(J[b], de[b], lb), expected, rtol=1e-10,
+                                       atol=1e-12)  # one goal's path, too
+
+
 def test_solve_spd_falls_back_to_numpy_where_cholesky_cannot_go():
     from lecture_lib.ik.steps import solve_spd
     huge = np.diag([1e300, 1e300]) + 9e299 * (1 - np.eye(2))  # entries near the float limit

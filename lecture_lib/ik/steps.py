@@ -173,9 +173,8 @@ def step_dls(J: FloatArray, de: FloatArray, damping: FloatArray | float) -> Floa
     if J.ndim == 2:
         lam = float(damping)
         return cast(FloatArray, J.T @ solve_spd(J @ J.T, de, shift=lam * lam))  # J Jᵀ + λ² I
-    lam2 = np.square(damping)
     A = J @ transposed(J)
-    A += lam2[..., None, None] * np.eye(A.shape[-1])
+    np.einsum("...ii->...i", A)[...] += np.square(damping)[..., None]  # + λ² I, in place
     return matvec(transposed(J), cast(FloatArray, np.linalg.solve(A, de[..., None])[..., 0]))
 
 
