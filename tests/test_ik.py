@@ -277,13 +277,13 @@ def test_solve_spd_falls_back_to_numpy_where_cholesky_cannot_go():
 def test_a_descent_creeping_on_a_plateau_is_stalled_soon():
     """Full-pose goals for the Panda from the default start, restarts=0: the descents that
     end stalled stop within a few patience windows of their plateau (when any gain of
-    round-off size counted as progress, these 8 crept on for 74 iterations on average; now
-    42)."""
+    round-off size counted as progress, these 8 crept on for 74 iterations on average; with
+    a gain of 0.001 % counted, 42; with 0.1 %, 33)."""
     panda = ll.robots.panda()
     frames = panda.end_frame(panda.sample_phi(np.random.default_rng(5), 60))
     stalled = [r for r in ll.solve_ik_batch(panda, frames, restarts=0) if r.status == "stalled"]
     assert len(stalled) >= 5
-    assert np.mean([r.iterations for r in stalled]) <= 50
+    assert np.mean([r.iterations for r in stalled]) <= 38
     for r in stalled:  # and none ended while its error still fell
         cost = np.hypot(r.errors, 0.5 * ll.ik.settings.length_scale(panda) * r.angle_errors)
         assert cost[-10:].min() >= cost[:-10].min() * (1 - 1e-3)

@@ -89,7 +89,7 @@ def descend_batch(chain: Skeleton, goal: Goal, phi0s: FloatArray,
         if better.any():
             won = rows[better]
             best_phi[won], best_r[won], best_cost[won] = phi[better], r[better], cost[better]
-        progress = better & progressed(cost, error, angle, mark)
+        progress = better & progressed(cost, error, angle, mark, s.progress)
         mark = tuple(np.where(progress, now, m) for now, m in zip((cost, error, angle), mark,
                                                                  strict=True))
         since = np.where(progress, 0, since + 1)

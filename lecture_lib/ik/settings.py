@@ -23,6 +23,7 @@ from .nullspace import Secondary, check_secondary
 from .sdls import step_sdls
 from .skeleton import Skeleton
 from .steps import LAMBDA0, STEPS, StepRule, adaptive_damping
+from .stopping import PROGRESS, PROGRESS_CRAWLING
 
 #: The lecture's methods (part 1): the Jacobian's inverse and its stand-ins, and CCD.
 METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
@@ -55,6 +56,7 @@ class Settings:
     patience: int
     restarts: int
     seed: int
+    progress: float = PROGRESS
     joint_scale: FloatArray | None = None
     blocks: tuple[int, ...] = (3,)
     secondary: Secondary | None = None
@@ -134,6 +136,7 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         max_step=0.25 * scale if max_step is None else as_float("max_step", max_step,
                                                                  positive=True),
         patience=check_count("patience", patience, minimum=1),
+        progress=PROGRESS_CRAWLING.get(method, PROGRESS),
         restarts=check_count("restarts", restarts, minimum=0),
         seed=check_count("seed", seed, minimum=0),
         joint_scale=joint_scale,

@@ -79,7 +79,7 @@ def descend(chain: Skeleton, goal: Goal, phi: FloatArray, s: Settings) -> IKResu
         since += 1
         if improved(cost, best[2]):
             best = (phi, r, cost)
-            if progressed(cost, error, angle, mark):
+            if progressed(cost, error, angle, mark, s.progress):
                 mark, since = (cost, error, angle), 0
     phi, r, _ = best
     error, angle = goal.errors(r)
@@ -154,7 +154,8 @@ def solve_ik(chain: Skeleton, goal: ArrayLike, phi0: ArrayLike | None = None,
         Default: 0.25 × the chain's reach.
     patience : int
         Stop (``"stalled"`` or ``"unreachable"``) after this many steps without progress:
-        the error falling by more than 0.001 %, or the position error or the angle halving
+        the error falling by more than 0.1 % (0.001 % for "transpose", "sdls", "ccd" and
+        "fabrik", which crawl by nature), or the position error or the angle halving
         (:data:`~lecture_lib.ik.stopping.PROGRESS`).
     restarts : int
         When a descent ends ``"stalled"`` or ``"max_iter"``, try again up to this many times

@@ -30,13 +30,20 @@ GO_ON = -1
 IMPROVEMENT = 1e-12
 #: Progress, for ``patience``: a new best whose error (all of g − e) is smaller than at the
 #: last progress by more than this fraction, or whose position error or angle has halved
-#: since. A descent that creeps along a plateau (a local minimum, a joint limit) by less
-#: than 0.001 % in ``patience`` steps is stalled: at that pace it would not reach tol in the
-#: iterations it has left. (When any new best reset the count, stalled descents on
-#: full-pose goals for the Panda ran 52 iterations on average, and some to max_iter.) A
-#: position still converging beside an angle no pose can turn (which dominates the error)
-#: halves its error step after step: that is progress too.
-PROGRESS = 1e-5
+#: since. For the Newton-like steps (J⁻¹, J⁺, DLS), whose error shrinks fast once near a
+#: solution, a descent that creeps by less than 0.1 % in ``patience`` steps is on a plateau
+#: (a local minimum, a joint limit) and stalled: at that pace, shrinking its error ten
+#: times would take some 20,000 steps. (At 0.001 %, creeping descents on full-pose goals
+#: for the Panda ran to max_iter, and each round of a batch's restarts waited for its
+#: slowest.) A position still converging beside an angle no pose can turn (which dominates
+#: the error) halves its error step after step: that is progress too.
+PROGRESS = 1e-3
+#: :data:`PROGRESS` for the methods that crawl by nature, and may gain little per step for
+#: long and still arrive: first-order steps (the transpose), steps clamped per direction
+#: (SDLS), one joint or one pass at a time (CCD, FABRIK). (At 0.1 %, from one start and
+#: without restarts, the transpose stalled on 5 % of the reachable goals of a 6-link arm,
+#: and SDLS on 3 %.)
+PROGRESS_CRAWLING = {"transpose": 1e-5, "sdls": 1e-5, "ccd": 1e-5, "fabrik": 1e-5}
 #: Φ is stationary when ‖Jᵀ(g − e)‖ <= this × ‖J‖ ‖g − e‖: g − e is (nearly) orthogonal to
 #: every column of J. Far above round-off (about 1e-15), so that the step it is met at does
 #: not depend on the units.
@@ -60,11 +67,11 @@ def improved(error: FloatArray | float, best: FloatArray | float) -> NDArray[np.
 
 
 def progressed(cost: FloatArray | float, error: FloatArray | float, angle: FloatArray | float,
-               mark: tuple[FloatArray | float, ...]) -> NDArray[np.bool_]:
+               mark: tuple[FloatArray | float, ...], fraction: float) -> NDArray[np.bool_]:
     """Whether the error ``cost`` (all of g − e) fell below its value at the last progress
-    (``mark``: cost, position error, angle) by more than :data:`PROGRESS`, or the position
-    error or the angle halved since (see :data:`PROGRESS`)."""
-    return np.asarray((cost < mark[0] * (1.0 - PROGRESS)) | (error < 0.5 * mark[1])
+    (``mark``: cost, position error, angle) by more than ``fraction`` (the method's
+    :data:`PROGRESS`), or the position error or the angle halved since."""
+    return np.asarray((cost < mark[0] * (1.0 - fraction)) | (error < 0.5 * mark[1])
                       | (angle < 0.5 * mark[2]))
 
 
