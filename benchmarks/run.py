@@ -8,7 +8,9 @@ goals in the same process; a peer that is missing is reported as missing. Succes
 measured, not taken from a solver's flag: ``|FK(phi) - goal| <= 1e-6`` with ``phi`` inside
 the joint limits. Ratios read "peer time / our time" (above 1: we are faster). One goal at
 a time, every solver takes each block of 10 goals in turn (ours, then each peer), so the slow
-spells of a shared machine fall on all of them alike.
+spells of a shared machine fall on all of them alike. A batch of N goals is timed against the
+C++ peer solving the same N goals one by one, the two in turn three times: both figures are
+time per goal (total / N, restarts included), the median of the three.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import statistics
 import subprocess
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -81,6 +84,21 @@ def time_side_by_side(solvers, goals, starts, block=10):
                 phis.append(phi)
                 iters.append(n)
     return [(times, np.array(phis), iters) for times, phis, iters in out]
+
+
+def batch_and_peer(solve_batch, peer, goals, start, rounds=3):
+    """Our batch, then the peer one goal after another on the same N goals, in turn
+    ``rounds`` times (so slow spells fall on both): each one's time per goal, total / N, the
+    median over the rounds; our last result and the peer's poses."""
+    ours_t, peer_t = [], []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        rs = solve_batch()
+        ours_t.append((time.perf_counter() - t) / len(goals))
+        t = time.perf_counter()
+        found = [peer(g, start)[0] for g in goals]
+        peer_t.append((time.perf_counter() - t) / len(goals))
+    return statistics.median(ours_t), statistics.median(peer_t), rs, np.array(found)
 
 
 def ours(chain, method="dls", restarts=0):
@@ -229,26 +247,50 @@ def pose_solves(n_goals, batch_size):
             row = Row(label, times, pose_ok(chain, found, frames), iters)
             rows.append(row)
             print(row.line(ref=rows[0] if row is not rows[0] else None))
-        t = time.perf_counter()
-        big = chain.sample_phi(np.random.default_rng(5), batch_size)
-        rs = ll.solve_ik_batch(chain, chain.end_frame(big), tol=TOL, angle_tol=TOL)
-        per_goal = (time.perf_counter() - t) / batch_size
-        ok = pose_ok(chain, rs.phi, chain.end_frame(big))
-        print(Row(f"solve_ik_batch N = {batch_size}", [per_goal], ok, rs.iterations,
-                  per_goal=True).line())
-        figures[name] = (rows, batch_size, per_goal)
+        big = chain.end_frame(chain.sample_phi(np.random.default_rng(5), batch_size))
+        figures[name] = (rows, batch_size, *_batch_rows(
+            partial(ll.solve_ik_batch, chain, big, tol=TOL, angle_tol=TOL),
+            _rtb_pose(ets.ik_LM) if ets is not None else None, big, start[0],
+            partial(pose_ok, chain, frames=big)))
     print("\n# Targets for full poses (ratio = peer time / ours)")
-    for name, (rows, n, per_goal) in figures.items():
+    for name, (rows, n, per_goal, cpp_per_goal) in figures.items():
         by = {row.name: row for row in rows}
         python = by.get("robotics-toolbox ikine_LM (Python)")
-        cpp = by.get("robotics-toolbox ik_LM (C++)")
         if python is not None:
             ratio = python.median / rows[0].median
             print(f"  {name:<16} single solve vs ikine_LM (Python) {ratio:6.2f}x "
                   f"(target >= 2x: {'met' if ratio >= 2 else 'missed'})")
-        if cpp is not None:
-            print(f"  {name:<16} batch per goal at N = {n} {fmt(per_goal):>9} vs C++ ik_LM per "
-                  f"solve {fmt(cpp.median):>9} ({'met' if per_goal <= cpp.median else 'missed'})")
+        batch_target(name, n, per_goal, cpp_per_goal, by.get("robotics-toolbox ik_LM (C++)"))
+
+
+def _batch_rows(solve_batch, cpp, goals, start, ok):
+    """Our batch (and the C++ peer on the same goals, if installed): their rows printed, and
+    (ours, the peer's) time per goal (the peer's None when it is missing)."""
+    n = len(goals)
+    if cpp is None:
+        t = time.perf_counter()
+        rs = solve_batch()
+        per_goal, cpp_per_goal = (time.perf_counter() - t) / n, None
+    else:
+        per_goal, cpp_per_goal, rs, found = batch_and_peer(solve_batch, cpp, goals, start)
+    print(Row(f"solve_ik_batch N = {n}", [per_goal], ok(rs.phi), rs.iterations,
+              per_goal=True).line())
+    if cpp is not None:
+        print(Row("ik_LM (C++) on the same goals", [cpp_per_goal], ok(found),
+                  per_goal=True).line())
+    return per_goal, cpp_per_goal
+
+
+def batch_target(name, n, per_goal, cpp_per_goal, cpp_row):
+    """The batch target: our time per goal at most the C++ peer's per solve, on the same N
+    goals (both total / N, restarts included); beside it, the peer's median solve on the
+    single-solve goals, which leaves its restarts out."""
+    if cpp_per_goal is None:
+        return
+    verdict = "met" if per_goal <= cpp_per_goal else "missed"
+    median = f"; its median solve above {fmt(cpp_row.median)}" if cpp_row is not None else ""
+    print(f"  {name:<16} batch per goal at N = {n} {fmt(per_goal):>9} vs C++ ik_LM per solve "
+          f"on the same goals {fmt(cpp_per_goal):>9} ({verdict}{median})")
 
 
 def _ours_pose(chain):
@@ -281,29 +323,23 @@ def targets(summary, per_goal):
                 verdict = "met" if ratio >= want else "missed"
                 print(f"  {name:<16} single solve vs {peer:<36} {ratio:6.2f}x "
                       f"(target >= {want:g}x: {verdict})")
-        cpp = by.get("robotics-toolbox ik_LM (C++)")
-        if cpp is not None and name in per_goal:
-            n, t = per_goal[name]
-            verdict = "met" if t <= cpp.median else "missed"
-            print(f"  {name:<16} batch per goal at N = {n} {fmt(t):>9} vs C++ ik_LM per solve "
-                  f"{fmt(cpp.median):>9} ({verdict})")
+        if name in per_goal:
+            batch_target(name, *per_goal[name], by.get("robotics-toolbox ik_LM (C++)"))
 
 
 def batched(sizes):
-    print("\n# Many goals at once: solve_ik_batch, per-goal time (total / N)")
+    print("\n# Many goals at once: solve_ik_batch, per-goal time (total / N); at the largest N "
+          "beside the C++ peer on the same goals")
     largest = {}
     for name, chain in problems().items():
         header(f"{name}, fixed start")
+        start = ll.ik.default_phi0(chain)
         for n in sizes:
             goals = reachable_goals(chain, n, seed=3)
-            t = time.perf_counter()
-            start = ll.ik.default_phi0(chain)
-            rs = ll.solve_ik_batch(chain, goals, phi0=start, tol=TOL, restarts=5)
-            per_goal = (time.perf_counter() - t) / n
-            ok = measured_ok(chain, rs.phi, goals)
-            print(Row(f"solve_ik_batch N = {n}", [per_goal], ok, rs.iterations,
-                      per_goal=True).line())
-            largest[name] = (n, per_goal)
+            cpp = rtb_solver(chain, "C++") if n == max(sizes) else None
+            largest[name] = (n, *_batch_rows(
+                partial(ll.solve_ik_batch, chain, goals, phi0=start, tol=TOL, restarts=5),
+                cpp, goals, start, partial(measured_ok, chain, goals=goals)))
     return largest
 
 
