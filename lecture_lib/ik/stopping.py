@@ -33,7 +33,7 @@ IMPROVEMENT = 1e-12
 #: since. For the Newton-like steps (J⁻¹, J⁺, DLS), whose error shrinks fast once near a
 #: solution, a descent that creeps by less than 0.1 % in ``patience`` steps is on a plateau
 #: (a local minimum, a joint limit) and stalled: at that pace, shrinking its error ten
-#: times would take some 20,000 steps. (At 0.001 %, creeping descents on full-pose goals
+#: times would take over 20,000 steps. (At 0.001 %, creeping descents on full-pose goals
 #: for the Panda ran to max_iter, and each round of a batch's restarts waited for its
 #: slowest.) A position still converging beside an angle no pose can turn (which dominates
 #: the error) halves its error step after step: that is progress too.
