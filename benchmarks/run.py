@@ -89,16 +89,19 @@ def time_side_by_side(solvers, goals, starts, block=10):
 def batch_and_peer(solve_batch, peer, goals, start, rounds=3):
     """Our batch, then the peer one goal after another on the same N goals, in turn
     ``rounds`` times (so slow spells fall on both): each one's time per goal, total / N, the
-    median over the rounds; our last result and the peer's poses."""
-    ours_t, peer_t = [], []
-    for _ in range(rounds):
+    median over the rounds; our last result and the peer's poses. Without a peer (None),
+    our batch once, and None for the peer's figures."""
+    ours_t, peer_t, found = [], [], None
+    for _ in range(rounds if peer is not None else 1):
         t = time.perf_counter()
         rs = solve_batch()
         ours_t.append((time.perf_counter() - t) / len(goals))
-        t = time.perf_counter()
-        found = [peer(g, start)[0] for g in goals]
-        peer_t.append((time.perf_counter() - t) / len(goals))
-    return statistics.median(ours_t), statistics.median(peer_t), rs, np.array(found)
+        if peer is not None:
+            t = time.perf_counter()
+            found = np.array([peer(g, start)[0] for g in goals])
+            peer_t.append((time.perf_counter() - t) / len(goals))
+    return (statistics.median(ours_t), statistics.median(peer_t) if peer_t else None, rs,
+            found)
 
 
 def ours(chain, method="dls", restarts=0):
@@ -267,12 +270,7 @@ def _batch_rows(solve_batch, cpp, goals, start, ok):
     """Our batch (and the C++ peer on the same goals, if installed): their rows printed, and
     (ours, the peer's) time per goal (the peer's None when it is missing)."""
     n = len(goals)
-    if cpp is None:
-        t = time.perf_counter()
-        rs = solve_batch()
-        per_goal, cpp_per_goal = (time.perf_counter() - t) / n, None
-    else:
-        per_goal, cpp_per_goal, rs, found = batch_and_peer(solve_batch, cpp, goals, start)
+    per_goal, cpp_per_goal, rs, found = batch_and_peer(solve_batch, cpp, goals, start)
     print(Row(f"solve_ik_batch N = {n}", [per_goal], ok(rs.phi), rs.iterations,
               per_goal=True).line())
     if cpp is not None:

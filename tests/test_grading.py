@@ -629,26 +629,29 @@ def test_replies_are_read_defensively():
     assert len(huge[0].text) <= 400
 
 
-def test_every_reference_the_grader_removes_exists(tmp_path):
-    """A stale list would leave a reference in place: each target must resolve."""
+def fresh_python(code, cwd=None):
+    """What ``code`` prints, run in a new interpreter (removed references stay there)."""
     import subprocess
     import sys
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, cwd=cwd)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    return proc.stdout.strip()
+
+
+def test_every_reference_the_grader_removes_exists(tmp_path):
+    """A stale list would leave a reference in place: each target must resolve."""
     for exercise in EXERCISE_IDS:
         code = (f"import lecture_lib, lecture_lib.grading\n"
                 f"from lecture_lib import analysis, chain, derivatives, descent, ik, robots\n"
                 f"from lecture_lib.course.references import remove_references\n"
                 f"print(remove_references({exercise!r}))")
-        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                              timeout=120, cwd=tmp_path)
-        assert proc.returncode == 0, proc.stderr
-        assert int(proc.stdout) > 10
+        assert int(fresh_python(code, cwd=tmp_path)) > 10
 
 
 def test_removed_references_raise_through_every_alias():
     """An alias saved before, a bound method and the library's own callers all reach the
     stub: the code is replaced, not the name."""
-    import subprocess
-    import sys
     code = """
 import lecture_lib as ll
 from lecture_lib.course.references import remove_references
@@ -666,18 +669,13 @@ for f in (lambda: saved(arm, [0.1, 0.2]), lambda: bound([0.1, 0.2]),
         raise SystemExit("a reference still works")
 print(arm.end_effector([0.0, 0.0]))  # what the exercise needs stays
 """
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 0, proc.stderr + proc.stdout
-    assert proc.stdout.strip() == "[2. 0.]"
+    assert fresh_python(code) == "[2. 0.]"
 
 
 def test_the_full_pose_kernel_keeps_no_pass_that_hands_out_the_world_axes():
     """Chain.kinematics and joint_axes are gone while 06_full_pose is graded; the pass behind
     them (whose axes are the orientation rows) goes too, while world_matrices, the
     lecture's construction the task is built from, stays."""
-    import subprocess
-    import sys
     code = """
 import numpy as np
 import lecture_lib as ll
@@ -694,10 +692,7 @@ for f in (lambda: panda._pass(np.zeros(7)), lambda: panda._kinematics_one(np.zer
         raise SystemExit("a forward-kinematics pass still works")
 print(panda.world_matrices(np.zeros(7)).shape)
 """
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 0, proc.stderr + proc.stdout
-    assert proc.stdout.strip() == "(7, 4, 4)"
+    assert fresh_python(code) == "(7, 4, 4)"
     src = ("def orientation_rows(chain, phi):\n"
            "    return (chain._pass(phi).axes * chain.is_hinge[:, None]).T\n")
     assert flagged_calls("orientation_rows", [src]) == ["_pass"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import overload
 
 import numpy as np
@@ -100,16 +101,17 @@ class Log:
     def __init__(self, goal: NDArray[np.intp], phis: FloatArray, errors: FloatArray,
                  angle_errors: FloatArray | None):
         self.goal, self.phis, self.errors, self.angle_errors = goal, phis, errors, angle_errors
-        self._order: NDArray[np.intp] | None = None
-        self._start: NDArray[np.intp] | None = None
+
+    @cached_property
+    def _by_goal(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """The entries sorted by goal (in order within each), and where each goal's begin."""
+        start = np.concatenate([[0], np.cumsum(np.bincount(self.goal))])
+        return np.argsort(self.goal, kind="stable"), start
 
     def entries(self, d: int) -> NDArray[np.intp]:
         """Where goal ``d``'s history lies in the log, in order."""
-        if self._order is None or self._start is None:
-            self._order = np.argsort(self.goal, kind="stable")
-            counts = np.bincount(self.goal)
-            self._start = np.concatenate([[0], np.cumsum(counts)])
-        return self._order[self._start[d]: self._start[d + 1]]
+        order, start = self._by_goal
+        return order[start[d]: start[d + 1]]
 
 
 @dataclass

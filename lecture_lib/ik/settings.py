@@ -23,7 +23,7 @@ from .nullspace import Secondary, check_secondary
 from .sdls import step_sdls
 from .skeleton import Skeleton
 from .steps import LAMBDA0, STEPS, StepRule, adaptive_damping
-from .stopping import PROGRESS, PROGRESS_CRAWLING
+from .stopping import CRAWLING, PROGRESS, PROGRESS_CRAWLING
 
 #: The lecture's methods (part 1): the Jacobian's inverse and its stand-ins, and CCD.
 METHODS = ("inverse", "transpose", "pinv", "dls", "ccd")
@@ -56,7 +56,6 @@ class Settings:
     patience: int
     restarts: int
     seed: int
-    progress: float = PROGRESS
     joint_scale: FloatArray | None = None
     blocks: tuple[int, ...] = (3,)
     secondary: Secondary | None = None
@@ -68,6 +67,12 @@ class Settings:
         if self.method == "sdls":
             return partial(step_sdls, blocks=self.blocks)
         return STEPS[self.method]
+
+    @property
+    def progress(self) -> float:
+        """The fall of the error that counts as progress for ``patience`` (see
+        :data:`~lecture_lib.ik.stopping.PROGRESS`): finer for the methods that crawl."""
+        return PROGRESS_CRAWLING if self.method in CRAWLING else PROGRESS
 
     def null_motion(self, phi: FloatArray, de: FloatArray) -> FloatArray | None:
         """z = −k ∇H(Φ) (at most ‖Δe‖/L long), the secondary task's joint motion, or None
@@ -136,7 +141,6 @@ def settings(chain: object, method: object, beta: object, tol: object, max_iter:
         max_step=0.25 * scale if max_step is None else as_float("max_step", max_step,
                                                                  positive=True),
         patience=check_count("patience", patience, minimum=1),
-        progress=PROGRESS_CRAWLING.get(method, PROGRESS),
         restarts=check_count("restarts", restarts, minimum=0),
         seed=check_count("seed", seed, minimum=0),
         joint_scale=joint_scale,

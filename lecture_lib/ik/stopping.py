@@ -38,12 +38,13 @@ IMPROVEMENT = 1e-12
 #: slowest.) A position still converging beside an angle no pose can turn (which dominates
 #: the error) halves its error step after step: that is progress too.
 PROGRESS = 1e-3
-#: :data:`PROGRESS` for the methods that crawl by nature, and may gain little per step for
-#: long and still arrive: first-order steps (the transpose), steps clamped per direction
-#: (SDLS), one joint or one pass at a time (CCD, FABRIK). (At 0.1 %, from one start and
-#: without restarts, the transpose stalled on 5 % of the reachable goals of a 6-link arm,
-#: and SDLS on 3 %.)
-PROGRESS_CRAWLING = {"transpose": 1e-5, "sdls": 1e-5, "ccd": 1e-5, "fabrik": 1e-5}
+#: :data:`PROGRESS` for the methods that crawl by nature (:data:`CRAWLING`), and may gain
+#: little per step for long and still arrive: first-order steps (the transpose), steps
+#: clamped per direction (SDLS), one joint or one pass at a time (CCD, FABRIK). (At 0.1 %,
+#: from one start and without restarts, the transpose stalled on 5 % of the reachable goals
+#: of a 6-link arm, and SDLS on 3 %.)
+PROGRESS_CRAWLING = 1e-5
+CRAWLING = ("transpose", "sdls", "ccd", "fabrik")
 #: Φ is stationary when ‖Jᵀ(g − e)‖ <= this × ‖J‖ ‖g − e‖: g − e is (nearly) orthogonal to
 #: every column of J. Far above round-off (about 1e-15), so that the step it is met at does
 #: not depend on the units.
